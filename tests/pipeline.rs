@@ -212,3 +212,35 @@ fn fidelity_of_dense_patterns() {
         assert_eq!(r.tour.metrics.jumps, 0);
     }
 }
+
+/// Same input → the same bytes whatever the thread count: the whole pipeline (LBG, remeshing
+/// alignment, matching, tour, toolpath) on ~30k points, large enough that every parallel stage
+/// splits its work into several chunks, in rayon pools of 1, 2 and 3 threads.
+#[test]
+fn output_bytes_do_not_depend_on_the_thread_count() {
+    use decayfab::mapping::{Falloff, MaterialDensity, PointSource, RadialProfile, StrandFamilies};
+    use decayfab::pipeline::report_json;
+    use decayfab::shape::TargetShape;
+    use decayfab::DVec2;
+    use std::sync::Arc;
+    let shape = TargetShape::square(500.0).unwrap();
+    let source = PointSource::new(DVec2::new(200.0, 280.0), RadialProfile::new(420.0).with_falloff(Falloff::Smoothstep)).unwrap();
+    let material = MaterialDensity::new(Arc::new(source), 1.5, 4.0, StrandFamilies::Two).unwrap();
+    let field = ConstantField::new(30.0).unwrap();
+    let run_in = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let r = run_pipeline(&shape, &material, &field, &PipelineOptions::default(), &mut Progress::none()).unwrap();
+            let csv = decayfab::export::to_csv(&r.toolpath);
+            (r.stipple.points.len(), report_json(&r).unwrap(), csv)
+        })
+    };
+    let one = run_in(1);
+    assert!(one.0 > 25_000, "{} points: too few to split the parallel stages", one.0);
+    for threads in [2, 3] {
+        let other = run_in(threads);
+        assert_eq!(other.0, one.0, "{threads} threads: point count");
+        assert!(other.1 == one.1, "{threads} threads: the JSON report differs from 1 thread's");
+        assert!(other.2 == one.2, "{threads} threads: the toolpath CSV differs from 1 thread's");
+    }
+}
