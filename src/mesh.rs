@@ -132,10 +132,9 @@ fn polygon_orientation(pts: impl Iterator<Item = DVec2>) -> f64 {
     let mut it = pts;
     let Some(p0) = it.next() else { return 0.0 };
     let Some(mut prev) = it.next() else { return 0.0 };
-    let c = |p: DVec2| robust::Coord { x: p.x, y: p.y };
     let mut sum = 0.0;
     for p in it {
-        sum += robust::orient2d(c(p0), c(prev), c(p));
+        sum += crate::shape::orient(p0, prev, p);
         prev = p;
     }
     sum

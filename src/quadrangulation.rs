@@ -84,6 +84,7 @@ use crate::error::{check_finite, check_range, Error, Result};
 use crate::field::{angle_deviation_rad, DirectionField};
 use crate::mesh::PolyMesh;
 use crate::progress::Progress;
+use crate::shape::orient;
 use glam::DVec2;
 use rayon::prelude::*;
 
@@ -235,11 +236,6 @@ fn convex_quad_quality(q: &[DVec2; 4]) -> f64 {
         worst = worst.max(d * d / (a.length_squared() * b.length_squared()));
     }
     1.0 - worst.min(1.0).sqrt().asin() / std::f64::consts::FRAC_PI_2
-}
-
-fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
-    let k = |p: DVec2| robust::Coord { x: p.x, y: p.y };
-    robust::orient2d(k(a), k(b), k(c))
 }
 
 /// The quad left by removing interior edge `e` (both faces triangles), CCW, or None.

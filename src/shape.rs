@@ -311,7 +311,9 @@ pub fn closest_on_segment(a: DVec2, b: DVec2, p: DVec2) -> DVec2 {
     a + d * ((p - a).dot(d) / len2).clamp(0.0, 1.0)
 }
 
-fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+/// Exact-sign orientation of (a, b, c): > 0 counter-clockwise, < 0 clockwise, 0 collinear
+/// (Shewchuk's adaptive predicate).
+pub(crate) fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
     robust::orient2d(robust::Coord { x: a.x, y: a.y }, robust::Coord { x: b.x, y: b.y }, robust::Coord { x: c.x, y: c.y })
 }
 

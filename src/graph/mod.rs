@@ -211,21 +211,14 @@ impl PatternGraph {
                     return Some(format!("vertex {v} lists a foreign end {x:?}"));
                 }
             }
-            // CCW: the angular steps between consecutive ends add up to one full turn.
+            // CCW: the angular steps between consecutive ends add up to one full turn, i.e.
+            // going round the ends once, the angle (in [0, 2π)) drops exactly once (none if
+            // all ends point the same way). Compared exactly, without atan2.
             if ends.len() >= 2 {
-                let mut angles = [0.0f64; 16];
-                let many: Vec<f64>;
-                let a: &[f64] = if ends.len() <= angles.len() {
-                    for (k, x) in ends.iter().enumerate() {
-                        angles[k] = self.end_angle(*x);
-                    }
-                    &angles[..ends.len()]
-                } else {
-                    many = ends.iter().map(|x| self.end_angle(*x)).collect();
-                    &many
-                };
-                let total: f64 = (0..a.len()).map(|i| (a[(i + 1) % a.len()] - a[i]).rem_euclid(std::f64::consts::TAU)).sum();
-                if (total - std::f64::consts::TAU).abs() > 1e-6 && total > 1e-12 {
+                let at = self.positions[v as usize];
+                let tip = |x: &EdgeEnd| self.positions[self.opposite_vertex(*x) as usize];
+                let drops = (0..ends.len()).filter(|&i| angle_less(at, tip(&ends[(i + 1) % ends.len()]), tip(&ends[i]))).count();
+                if drops > 1 {
                     return Some(format!("rotation at vertex {v} is not counter-clockwise"));
                 }
             }
@@ -246,6 +239,18 @@ impl PatternGraph {
             return Err(Error::invalid("graph", "an edge end is missing from the rotation"));
         }
         Ok(())
+    }
+}
+
+/// True when the direction from `at` to `a` has a smaller angle in [0, 2π) than the direction
+/// from `at` to `b` (exact: the sign of each difference and an exact orientation predicate).
+fn angle_less(at: DVec2, a: DVec2, b: DVec2) -> bool {
+    // Upper half [0, π): y > 0, or y = 0 and x > 0; the lower half is [π, 2π).
+    let lower = |p: DVec2| p.y < at.y || (p.y == at.y && p.x < at.x);
+    match (lower(a), lower(b)) {
+        (false, true) => true,
+        (true, false) => false,
+        _ => crate::shape::orient(at, a, b) > 0.0,
     }
 }
 
@@ -290,5 +295,28 @@ mod tests {
         let mut g = wheel();
         g.rotation.swap(0, 1);
         assert!(g.validate().is_err());
+    }
+
+    /// The CCW check holds for every cyclic shift of a valid rotation (the start may sit on
+    /// either side of the angle cut at +x) and fails for every transposition of two ends.
+    #[test]
+    fn counter_clockwise_check_is_cut_independent() {
+        let g = wheel();
+        let base = g.rotation_offsets[0] as usize;
+        let d = g.degree(0);
+        for shift in 0..d {
+            let mut h = g.clone();
+            h.rotation[base..base + d].rotate_left(shift);
+            h.validate().unwrap_or_else(|e| panic!("shift {shift}: {e}"));
+            for (i, j) in [(0, 1), (0, 2), (1, 3)] {
+                let mut bad = h.clone();
+                bad.rotation.swap(base + i, base + j);
+                assert!(bad.validate().is_err(), "shift {shift}, swap {i} {j}");
+            }
+        }
+        // Collinear ends at the cut (+x and the vertex's own y): exact, no tolerance needed.
+        assert!(angle_less(DVec2::ZERO, DVec2::X, DVec2::Y));
+        assert!(angle_less(DVec2::ZERO, DVec2::NEG_X, DVec2::new(0.0, -1.0)));
+        assert!(!angle_less(DVec2::ZERO, DVec2::new(1.0, -1e-300), DVec2::X));
     }
 }
