@@ -74,8 +74,9 @@ impl fmt::Display for Error {
 
 impl std::error::Error for Error {}
 
-/// Fails with `NonFinite` unless `value` is finite.
-pub fn check_finite(argument: &str, value: f64) -> Result<f64> {
+/// Fails with `NonFinite` unless `value` is finite. `argument` is only formatted on failure, so
+/// per-element checks in hot loops pass `format_args!(..)` and allocate nothing.
+pub fn check_finite(argument: impl std::fmt::Display, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
@@ -84,10 +85,10 @@ pub fn check_finite(argument: &str, value: f64) -> Result<f64> {
 }
 
 /// Fails unless `value` is finite and in `[min, max]`.
-pub fn check_range(argument: &str, value: f64, min: f64, max: f64) -> Result<f64> {
-    check_finite(argument, value)?;
+pub fn check_range(argument: impl std::fmt::Display, value: f64, min: f64, max: f64) -> Result<f64> {
+    check_finite(&argument, value)?;
     if value < min || value > max {
-        return Err(Error::out_of_range(argument, value, min, max));
+        return Err(Error::out_of_range(argument.to_string(), value, min, max));
     }
     Ok(value)
 }

@@ -155,8 +155,8 @@ impl PolyMesh {
     pub fn from_faces(positions: Vec<DVec2>, faces: &FaceList) -> Result<PolyMesh> {
         let nv = positions.len();
         for (i, p) in positions.iter().enumerate() {
-            crate::error::check_finite(&format!("positions[{i}].x"), p.x)?;
-            crate::error::check_finite(&format!("positions[{i}].y"), p.y)?;
+            crate::error::check_finite(format_args!("positions[{i}].x"), p.x)?;
+            crate::error::check_finite(format_args!("positions[{i}].y"), p.y)?;
         }
         let FaceList { offsets, indices } = faces;
         if offsets.first() != Some(&0) || *offsets.last().unwrap() as usize != indices.len() {

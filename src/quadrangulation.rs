@@ -269,7 +269,7 @@ fn edge_delta_deg(mesh: &PolyMesh, e: u32, field: &dyn DirectionField) -> Result
     let (a, b) = mesh.edge_vertices(e);
     let (p, q) = (mesh.position(a), mesh.position(b));
     let theta = field.angle_rad(0.5 * (p + q));
-    check_finite(&format!("field angle at the midpoint of edge {e}"), theta)?;
+    check_finite(format_args!("field angle at the midpoint of edge {e}"), theta)?;
     let d = q - p;
     Ok(angle_deviation_rad(d.y.atan2(d.x), theta).to_degrees())
 }

@@ -225,8 +225,8 @@ fn ring_name(r: usize) -> String {
 fn clean_ring(name: &str, pts: &[DVec2]) -> Result<Vec<DVec2>> {
     let mut out: Vec<DVec2> = Vec::with_capacity(pts.len());
     for (i, p) in pts.iter().enumerate() {
-        check_finite(&format!("{name}[{i}].x"), p.x)?;
-        check_finite(&format!("{name}[{i}].y"), p.y)?;
+        check_finite(format_args!("{name}[{i}].x"), p.x)?;
+        check_finite(format_args!("{name}[{i}].y"), p.y)?;
         if p.x.abs() > MAX_COORDINATE || p.y.abs() > MAX_COORDINATE {
             return Err(Error::out_of_range(format!("{name}[{i}]"), p.x.abs().max(p.y.abs()), -MAX_COORDINATE, MAX_COORDINATE));
         }

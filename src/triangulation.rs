@@ -315,7 +315,7 @@ pub fn triangulate(
     if let Some(i) = points.iter().position(|p| bad_coord(p.x) || bad_coord(p.y)) {
         let p = points[i];
         for (c, v) in [("x", p.x), ("y", p.y)] {
-            crate::error::check_finite(&format!("points[{i}].{c}"), v)?;
+            crate::error::check_finite(format_args!("points[{i}].{c}"), v)?;
             if bad_coord(v) {
                 return Err(Error::out_of_range(format!("points[{i}].{c}"), v, -MAX_COORDINATE, MAX_COORDINATE));
             }

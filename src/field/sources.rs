@@ -9,8 +9,8 @@ use std::f64::consts::FRAC_PI_2;
 use std::sync::Arc;
 
 fn check_point(argument: &str, p: DVec2) -> Result<DVec2> {
-    check_finite(&format!("{argument}.x"), p.x)?;
-    check_finite(&format!("{argument}.y"), p.y)?;
+    check_finite(format_args!("{argument}.x"), p.x)?;
+    check_finite(format_args!("{argument}.y"), p.y)?;
     Ok(p)
 }
 
@@ -341,7 +341,7 @@ impl UserSamples {
             check_point(&format!("points[{i}]"), *p)?;
         }
         for (i, a) in angles_deg.iter().enumerate() {
-            check_finite(&format!("angles_deg[{i}]"), *a)?;
+            check_finite(format_args!("angles_deg[{i}]"), *a)?;
         }
         let mut order: Vec<usize> = (0..points.len()).collect();
         order.sort_by(|&a, &b| points[a].x.total_cmp(&points[b].x).then(points[a].y.total_cmp(&points[b].y)));

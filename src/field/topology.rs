@@ -251,7 +251,7 @@ pub fn face_index_quarters(mesh: FaceMesh<'_>, angles_rad: &[f64], f: usize) -> 
         let t = *angles_rad
             .get(v as usize)
             .ok_or_else(|| Error::invalid("angles_rad", format!("has {} values; face {f} uses vertex {v}", angles_rad.len())))?;
-        angles.push(check_finite(&format!("angles_rad[{v}]"), t)?);
+        angles.push(check_finite(format_args!("angles_rad[{v}]"), t)?);
     }
     Ok(index_quarters_of(&angles))
 }

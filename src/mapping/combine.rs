@@ -81,7 +81,7 @@ impl Combine {
             return Err(Error::invalid("weights", format!("expected one weight per map ({}), got {}", maps.len(), weights.len())));
         }
         for (i, &w) in weights.iter().enumerate() {
-            check_range(&format!("weights[{i}]"), w, 0.0, f64::MAX)?;
+            check_range(format_args!("weights[{i}]"), w, 0.0, f64::MAX)?;
         }
         let sum: f64 = weights.iter().sum();
         if !sum.is_finite() || sum <= 0.0 {
@@ -147,9 +147,9 @@ impl TransferCurve {
                     return Err(Error::invalid("table", format!("needs at least 2 points, got {}", t.len())));
                 }
                 for (i, &(x, y)) in t.iter().enumerate() {
-                    check_finite(&format!("table[{i}].x"), x)?;
-                    check_range(&format!("table[{i}].x"), x, 0.0, 1.0)?;
-                    check_range(&format!("table[{i}].y"), y, 0.0, 1.0)?;
+                    check_finite(format_args!("table[{i}].x"), x)?;
+                    check_range(format_args!("table[{i}].x"), x, 0.0, 1.0)?;
+                    check_range(format_args!("table[{i}].y"), y, 0.0, 1.0)?;
                     if i > 0 && x <= t[i - 1].0 {
                         return Err(Error::invalid(
                             format!("table[{i}].x"),

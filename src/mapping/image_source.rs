@@ -66,13 +66,13 @@ impl Rect {
     }
     /// Finite corner and finite, strictly positive size; errors name `argument.min.x` etc.
     pub fn validate(&self, argument: &str) -> Result<()> {
-        check_finite(&format!("{argument}.min.x"), self.min.x)?;
-        check_finite(&format!("{argument}.min.y"), self.min.y)?;
+        check_finite(format_args!("{argument}.min.x"), self.min.x)?;
+        check_finite(format_args!("{argument}.min.y"), self.min.y)?;
         check_positive(&format!("{argument}.width_mm"), self.width_mm)?;
         check_positive(&format!("{argument}.height_mm"), self.height_mm)?;
         let m = self.max();
-        check_finite(&format!("{argument}.min.x + width_mm"), m.x)?;
-        check_finite(&format!("{argument}.min.y + height_mm"), m.y)?;
+        check_finite(format_args!("{argument}.min.x + width_mm"), m.x)?;
+        check_finite(format_args!("{argument}.min.y + height_mm"), m.y)?;
         Ok(())
     }
 }

@@ -175,8 +175,8 @@ impl LineSource {
         profile.validate()?;
         let mut pts: Vec<DVec2> = Vec::with_capacity(points.len());
         for (i, p) in points.iter().enumerate() {
-            check_finite(&format!("points[{i}].x"), p.x)?;
-            check_finite(&format!("points[{i}].y"), p.y)?;
+            check_finite(format_args!("points[{i}].x"), p.x)?;
+            check_finite(format_args!("points[{i}].y"), p.y)?;
             if pts.last() != Some(p) {
                 pts.push(*p);
             }

@@ -112,8 +112,8 @@ impl Calibration {
                 CalibrationResponse::HalfLifeS => y,
                 CalibrationResponse::RatePerS => std::f64::consts::LN_2 / y,
             };
-            check_finite(&format!("xs[{i}] (as L)"), l)?;
-            check_finite(&format!("ys[{i}] (as half-life)"), t)?;
+            check_finite(format_args!("xs[{i}] (as L)"), l)?;
+            check_finite(format_args!("ys[{i}] (as half-life)"), t)?;
             pts.push((l, t, i));
         }
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -538,7 +538,7 @@ pub fn calibrate_grids(
         let phi = grid_coverage(options.render.bead_width_mm, s);
         let mut values = Vec::with_capacity(times_s.len());
         for (i, &t) in times_s.iter().enumerate() {
-            check_finite(&format!("times_s[{i}]"), t)?;
+            check_finite(format_args!("times_s[{i}]"), t)?;
             let dt = t - times_s[0];
             let aged = model.evolve(&img, phi, dt.max(0.0))?;
             let m = measure(&aged, &roi, &options.metric, &mut Progress::none())?;

@@ -188,8 +188,8 @@ pub fn render_deposition(
     region.validate("region")?;
     check_offsets(offsets, points.len())?;
     for (i, p) in points.iter().enumerate() {
-        check_finite(&format!("points[{i}].x"), p.x)?;
-        check_finite(&format!("points[{i}].y"), p.y)?;
+        check_finite(format_args!("points[{i}].x"), p.x)?;
+        check_finite(format_args!("points[{i}].y"), p.y)?;
         if p.x.abs().max(p.y.abs()) > MAX_COORDINATE {
             return Err(Error::out_of_range(format!("points[{i}]"), p.x.abs().max(p.y.abs()), -MAX_COORDINATE, MAX_COORDINATE));
         }

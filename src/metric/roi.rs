@@ -83,7 +83,7 @@ pub(crate) fn roi_mask(argument: &str, image: &GreyImage, roi: &Roi) -> Result<V
             mask_where(image, b.min, b.max, |c| shape.contains(c))
         }
         Roi::ErodedOutline { outline, margin_mm } => {
-            let margin = check_finite(&format!("{argument}.margin_mm"), *margin_mm)?;
+            let margin = check_finite(format_args!("{argument}.margin_mm"), *margin_mm)?;
             if margin < 0.0 {
                 return Err(Error::invalid(format!("{argument}.margin_mm"), format!("must be ≥ 0, got {margin}")));
             }

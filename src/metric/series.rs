@@ -148,7 +148,7 @@ pub fn decay_series(name: &str, times_s: &[f64], values: &[f64], options: &Serie
         return Err(Error::invalid("times_s", format!("a series needs at least 2 photos, got {}", times_s.len())));
     }
     for (i, &t) in times_s.iter().enumerate() {
-        check_finite(&format!("times_s[{i}]"), t)?;
+        check_finite(format_args!("times_s[{i}]"), t)?;
         if i > 0 && !(t > times_s[i - 1]) {
             return Err(Error::invalid(format!("times_s[{i}]"), format!("times must increase strictly, got {t} after {}", times_s[i - 1])));
         }

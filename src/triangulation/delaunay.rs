@@ -52,7 +52,7 @@ pub fn delaunay(points: &[DVec2], progress: &mut Progress) -> Result<Delaunay> {
     }
     for (i, p) in points.iter().enumerate() {
         for (c, v) in [("x", p.x), ("y", p.y)] {
-            crate::error::check_finite(&format!("points[{i}].{c}"), v)?;
+            crate::error::check_finite(format_args!("points[{i}].{c}"), v)?;
             if v.abs() > MAX_COORDINATE || (v != 0.0 && v.abs() < spade::MIN_ALLOWED_VALUE) {
                 return Err(Error::out_of_range(format!("points[{i}].{c}"), v, -MAX_COORDINATE, MAX_COORDINATE));
             }
