@@ -13,7 +13,7 @@ use crate::shape::TargetShape;
 use crate::triangulation::Vx;
 use glam::DVec2;
 use rayon::prelude::*;
-use spade::handles::FixedVertexHandle;
+use spade::handles::{FixedFaceHandle, FixedVertexHandle, InnerTag};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation as _};
 
 /// Nodes closer than this many pitches are the same node (distinct nodes are one pitch apart).
@@ -147,6 +147,8 @@ impl Buckets {
 pub(super) struct Remeshed {
     pub pos: Vec<DVec2>,
     pub tris: Vec<[u32; 3]>,
+    /// `adj[t][k]`: the triangle across side (tris[t][k], tris[t][k+1]), `NONE` on the boundary.
+    pub adj: Vec<[u32; 3]>,
     pub kind: Vec<Kind>,
     pub h: Vec<f64>,
     pub angles: Vec<f64>,
@@ -163,8 +165,9 @@ pub(super) struct Remeshed {
 /// cross angle; `loops`: the mesh's boundary loops (mesh to the left). Boundary vertices are
 /// kept where they are (their `kind` carried over). A node takes the cross of the vertex it
 /// comes from (a filled node that of the node it was found from) and the spacing where it is.
+/// `alongside` runs on another thread during the (single-threaded) bulk load of the nodes.
 #[allow(clippy::too_many_arguments)]
-pub(super) fn remesh(
+pub(super) fn remesh<F: FnOnce() + Send>(
     pos: &[DVec2],
     g: &Graph,
     kind: &[Kind],
@@ -175,6 +178,7 @@ pub(super) fn remesh(
     angles: &[f64],
     spacing: &dyn Fn(DVec2) -> Result<f64>,
     sweeps: usize,
+    alongside: F,
 ) -> Result<Remeshed> {
     let n = pos.len();
     let q = position_field(pos, g, frames, h, kind, sweeps);
@@ -262,7 +266,7 @@ pub(super) fn remesh(
         }
     }
     let loops: Vec<Vec<u32>> = loops.iter().map(|l| l.iter().map(|&v| new_of[v as usize]).collect()).collect();
-    let tris = constrained_delaunay(&out_pos, &loops)?;
+    let (tris, adj) = constrained_delaunay(&out_pos, &loops, alongside)?;
     // Compact: nodes that ended up outside every kept face (between a boundary chord and its
     // ring) are dropped.
     let mut used = vec![false; out_pos.len()];
@@ -299,19 +303,22 @@ pub(super) fn remesh(
         }
     }
     let tris = tris.into_par_iter().map(|t| t.map(|v| remap[v as usize])).collect();
-    Ok(Remeshed { pos: pos2, tris, kind: kind2, h: h2, angles: angles2, merged, dropped, added })
+    Ok(Remeshed { pos: pos2, tris, adj, kind: kind2, h: h2, angles: angles2, merged, dropped, added })
 }
 
 /// CCW triangles of the constrained Delaunay triangulation of `pos` with every loop edge as a
-/// constraint, keeping the faces reached from the left of the loop edges without crossing one.
-fn constrained_delaunay(pos: &[DVec2], loops: &[Vec<u32>]) -> Result<Vec<[u32; 3]>> {
+/// constraint, keeping the faces reached from the left of the loop edges without crossing one,
+/// and their adjacency (`adj[t][k]`: the triangle across side (t[k], t[k+1]), `NONE` on the
+/// boundary). Canonical order: each triangle starts at its least vertex, sorted. `alongside`
+/// runs on another thread during spade's (single-threaded) bulk load.
+fn constrained_delaunay<F: FnOnce() + Send>(pos: &[DVec2], loops: &[Vec<u32>], alongside: F) -> Result<(Vec<[u32; 3]>, Vec<[u32; 3]>)> {
     // `+ 0.0` turns −0 into +0 (the same point to spade), as the presort requires.
     let mut verts: Vec<Vx> = pos.par_iter().enumerate().map(|(i, p)| Vx { p: Point2::new(p.x + 0.0, p.y + 0.0), id: i as u32 }).collect();
     // Put in the order spade's bulk load sorts into, in parallel (its own sort then finds it
     // done; the triangulation does not change).
     crate::triangulation::presort_for_bulk_load(&mut verts);
-    let mut cdt: ConstrainedDelaunayTriangulation<Vx> = ConstrainedDelaunayTriangulation::bulk_load(verts)
-        .map_err(|e| Error::Internal(format!("lattice remesh: spade rejected the nodes: {e:?}")))?;
+    let (cdt, ()) = rayon::join(|| ConstrainedDelaunayTriangulation::<Vx>::bulk_load(verts), alongside);
+    let mut cdt = cdt.map_err(|e| Error::Internal(format!("lattice remesh: spade rejected the nodes: {e:?}")))?;
     if cdt.num_vertices() != pos.len() {
         return Err(Error::Internal("lattice remesh: coincident nodes".into()));
     }
@@ -334,6 +341,9 @@ fn constrained_delaunay(pos: &[DVec2], loops: &[Vec<u32>]) -> Result<Vec<[u32; 3
             }
         }
     }
+    // Kept faces, by spade face index (index 0 is the outer face).
+    let nfa = cdt.num_all_faces();
+    let mut inside = vec![false; nfa];
     // Fast path: when the far side of every boundary edge is the outer face (a domain without
     // holes whose hull is its boundary), every inner face is inside.
     let mut only_outer = true;
@@ -347,64 +357,62 @@ fn constrained_delaunay(pos: &[DVec2], loops: &[Vec<u32>]) -> Result<Vec<[u32; 3
         }
     }
     if only_outer {
-        const CHUNK: usize = 1 << 14;
-        let nf = cdt.num_inner_faces();
-        let chunks: Vec<Vec<[u32; 3]>> = (0..nf.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                cdt.fixed_inner_faces()
-                    .skip(c * CHUNK)
-                    .take(CHUNK)
-                    .map(|f| {
-                        let mut t = cdt.face(f).vertices().map(|v| id_of[v.fix().index()]);
-                        let k = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
-                        t.rotate_left(k);
-                        t
-                    })
-                    .collect()
-            })
-            .collect();
-        let mut tris = chunks.concat();
-        tris.par_sort_unstable();
-        return Ok(tris);
-    }
-    let nfa = cdt.num_all_faces();
-    let mut inside = vec![false; nfa];
-    let mut stack = Vec::new();
-    for l in loops {
-        for i in 0..l.len() {
-            let (a, b) = (handle[l[i] as usize], handle[l[(i + 1) % l.len()] as usize]);
-            let d = cdt
-                .get_edge_from_neighbors(FixedVertexHandle::from_index(a), FixedVertexHandle::from_index(b))
-                .ok_or_else(|| Error::Internal("lattice remesh: boundary edge missing".into()))?;
-            let f = d.face().as_inner().ok_or_else(|| Error::Internal("lattice remesh: a boundary edge faces outwards".into()))?;
-            let fi = f.fix();
-            if !inside[fi.index()] {
-                inside[fi.index()] = true;
-                stack.push(fi);
+        inside[1..].fill(true);
+    } else {
+        let mut stack = Vec::new();
+        for l in loops {
+            for i in 0..l.len() {
+                let (a, b) = (handle[l[i] as usize], handle[l[(i + 1) % l.len()] as usize]);
+                let d = cdt
+                    .get_edge_from_neighbors(FixedVertexHandle::from_index(a), FixedVertexHandle::from_index(b))
+                    .ok_or_else(|| Error::Internal("lattice remesh: boundary edge missing".into()))?;
+                let f = d.face().as_inner().ok_or_else(|| Error::Internal("lattice remesh: a boundary edge faces outwards".into()))?;
+                let fi = f.fix();
+                if !inside[fi.index()] {
+                    inside[fi.index()] = true;
+                    stack.push(fi);
+                }
+            }
+        }
+        while let Some(fi) = stack.pop() {
+            for e in cdt.face(fi).adjacent_edges() {
+                if e.is_constraint_edge() {
+                    continue;
+                }
+                let g = e.rev().face().as_inner().ok_or_else(|| Error::Internal("lattice remesh: the boundary is not closed".into()))?;
+                let gi = g.fix();
+                if !inside[gi.index()] {
+                    inside[gi.index()] = true;
+                    stack.push(gi);
+                }
             }
         }
     }
-    let mut tris = Vec::new();
-    while let Some(fi) = stack.pop() {
-        let face = cdt.face(fi);
-        let mut t = face.vertices().map(|v| id_of[v.fix().index()]);
-        let k = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
-        t.rotate_left(k);
-        tris.push(t);
-        for e in face.adjacent_edges() {
-            if e.is_constraint_edge() {
-                continue;
-            }
-            let g = e.rev().face().as_inner().ok_or_else(|| Error::Internal("lattice remesh: the boundary is not closed".into()))?;
-            let gi = g.fix();
-            if !inside[gi.index()] {
-                inside[gi.index()] = true;
-                stack.push(gi);
-            }
-        }
+    // Per kept face: its spade index, its triangle and the kept spade faces across its sides
+    // (side k of spade's face runs from vertex k to k + 1), rotated to start at the least vertex.
+    let faces: Vec<FixedFaceHandle<InnerTag>> = cdt.fixed_inner_faces().filter(|f| inside[f.index()]).collect();
+    let mut rows: Vec<([u32; 3], [u32; 3], u32)> = faces
+        .par_iter()
+        .with_min_len(4096)
+        .map(|&f| {
+            let es = cdt.face(f).adjacent_edges();
+            let t = es.map(|e| id_of[e.from().fix().index()]);
+            let a = es.map(|e| match e.rev().face().as_inner() {
+                Some(g) if inside[g.fix().index()] => g.fix().index() as u32,
+                _ => NONE,
+            });
+            let k = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
+            let rot = |x: [u32; 3]| [x[k], x[(k + 1) % 3], x[(k + 2) % 3]];
+            (rot(t), rot(a), f.index() as u32)
+        })
+        .collect();
+    // A canonical order (spade's face ids depend on its insertion history; triangles are distinct).
+    rows.par_sort_unstable_by_key(|r| r.0);
+    let mut rank = vec![NONE; nfa];
+    for (i, r) in rows.iter().enumerate() {
+        rank[r.2 as usize] = i as u32;
     }
-    // A canonical order (the flood fill's is deterministic too, but depends on spade's face ids).
-    tris.par_sort_unstable();
-    Ok(tris)
+    let adj = rows.par_iter().with_min_len(4096).map(|r| r.1.map(|g| if g == NONE { NONE } else { rank[g as usize] })).collect();
+    let tris = rows.into_par_iter().with_min_len(4096).map(|r| r.0).collect();
+    Ok((tris, adj))
 }

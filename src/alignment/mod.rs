@@ -383,28 +383,6 @@ fn csr(n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) -> (Vec<u32>, 
 }
 
 impl Work {
-    /// From CCW triangles (a valid manifold triangulation); the field and spacing are set later.
-    fn from_triangles(pos: Vec<DVec2>, tris: Vec<[u32; 3]>) -> Work {
-        let (inc_start, inc) = csr(pos.len(), tris.iter().enumerate().flat_map(|(t, tri)| tri.map(|v| (v, t as u32))));
-        let adj = tris
-            .par_iter()
-            .enumerate()
-            .with_min_len(4096)
-            .map(|(t, tri)| {
-                [0, 1, 2].map(|k| {
-                    let (a, b) = (tri[k], tri[(k + 1) % 3]);
-                    // The twin b → a lies in a triangle at b.
-                    inc[inc_start[b as usize] as usize..inc_start[b as usize + 1] as usize]
-                        .iter()
-                        .copied()
-                        .find(|&u| u as usize != t && (0..3).any(|j| tris[u as usize][j] == b && tris[u as usize][(j + 1) % 3] == a))
-                        .unwrap_or(NONE)
-                })
-            })
-            .collect();
-        Work { pos, tris, adj, z: Vec::new(), d1: Vec::new(), h: Vec::new() }
-    }
-
     fn from_mesh(mesh: &PolyMesh) -> Result<Work> {
         let nf = mesh.num_faces();
         let mut tris = Vec::with_capacity(nf);
@@ -973,18 +951,14 @@ pub fn align(
     w.h = w.pos.iter().map(|&p| check_spacing(p)).collect::<Result<_>>()?;
     w.set_field(&angles);
     let bins = options.histogram_bins;
-    // The input's statistics (parallel) are taken while this thread runs the remeshing, which is
-    // mostly sequential (and calls `target_spacing` on this thread only).
+    // With the remeshing, the input's statistics are taken during its bulk load, which is
+    // single-threaded.
     let mut before = None;
-    let remeshed = rayon::in_place_scope(|scope| {
-        let (wr, before) = (&w, &mut before);
-        scope.spawn(move |_| *before = Some(wr.stats(bins)));
-        if !options.remesh {
-            return None;
-        }
+    let remeshed = if options.remesh {
         let (nb_start, nb) = w.neighbours();
         let g = lattice::Graph { start: &nb_start, items: &nb };
         let frames: Vec<(DVec2, DVec2)> = w.d1.iter().map(|&d| (d, d.perp())).collect();
+        let (wr, before) = (&w, &mut before);
         Some(lattice::remesh(
             &w.pos,
             &g,
@@ -996,16 +970,20 @@ pub fn align(
             &angles,
             &check_spacing,
             options.position_sweeps,
-        ))
-    });
-    let before = before.expect("the statistics task ran")?;
+            move || *before = Some(wr.stats(bins)),
+        )?)
+    } else {
+        None
+    };
+    let before = match before {
+        Some(b) => b?,
+        None => w.stats(bins)?,
+    };
     let (mut merged, mut dropped, mut added) = (0, 0, 0);
     if let Some(r) = remeshed {
-        let r = r?;
         (merged, dropped, added) = (r.merged, r.dropped, r.added);
         kind = r.kind;
-        w = Work::from_triangles(r.pos, r.tris);
-        w.h = r.h;
+        w = Work { pos: r.pos, tris: r.tris, adj: r.adj, z: Vec::new(), d1: Vec::new(), h: r.h };
         w.set_field(&r.angles);
     }
     let n = w.pos.len();
