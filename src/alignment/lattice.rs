@@ -126,16 +126,31 @@ impl Buckets {
         self.head[k] = id;
     }
     fn any_within(&self, pts: &[DVec2], p: DVec2, r: f64) -> bool {
-        let (lo, hi) = (self.cell(p - DVec2::splat(r)), self.cell(p + DVec2::splat(r)));
+        self.any_within_where(pts, p, r, |_| true)
+    }
+    /// Is any point `k` with `keep(k)` within `r` of `p`? The cell of `p` is looked at first
+    /// (where a hit nearly always is), then the others.
+    fn any_within_where(&self, pts: &[DVec2], p: DVec2, r: f64, keep: impl Fn(u32) -> bool) -> bool {
         let r2 = r * r;
+        let hit_in = |cell: usize| {
+            let mut k = self.head[cell];
+            while k != NONE {
+                if pts[k as usize].distance_squared(p) < r2 && keep(k) {
+                    return true;
+                }
+                k = self.next[k as usize];
+            }
+            false
+        };
+        let (c0, r0) = self.cell(p);
+        if hit_in(r0 * self.cols + c0) {
+            return true;
+        }
+        let (lo, hi) = (self.cell(p - DVec2::splat(r)), self.cell(p + DVec2::splat(r)));
         for row in lo.1..=hi.1 {
             for col in lo.0..=hi.0 {
-                let mut k = self.head[row * self.cols + col];
-                while k != NONE {
-                    if pts[k as usize].distance_squared(p) < r2 {
-                        return true;
-                    }
-                    k = self.next[k as usize];
+                if (col, row) != (c0, r0) && hit_in(row * self.cols + col) {
+                    return true;
                 }
             }
         }
@@ -218,6 +233,32 @@ pub(super) fn remesh<F: FnOnce() + Send>(
         .with_min_len(1024)
         .map(|v| !is_boundary(v) && shape.signed_distance(nodes[v]) <= -BOUNDARY_MARGIN * h[v])
         .collect();
+    // A vertex's node is taken iff a boundary vertex or an earlier vertex's accepted node lies
+    // within SAME_NODE·h of it. Both only grow, so in parallel first: 1 = a boundary vertex is
+    // that near (all of `buckets` now), 2 = some earlier vertex's node is, 3 = neither (free);
+    // only 2 needs the query in order.
+    let mut all_nodes = Buckets::new(lo - pad, hi + pad, (SAME_NODE * h_med).max(SAME_NODE * h_min), 4 * n + 1024);
+    for (v, &c) in nodes.iter().enumerate() {
+        all_nodes.insert(c, v as u32);
+    }
+    let status: Vec<u8> = (0..n)
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|v| {
+            if !inside[v] {
+                return 0;
+            }
+            let r = SAME_NODE * h[v];
+            if buckets.any_within(&out_pos, nodes[v], r) {
+                1
+            } else if all_nodes.any_within_where(&nodes, nodes[v], r, |u| (u as usize) < v && inside[u as usize]) {
+                2
+            } else {
+                3
+            }
+        })
+        .collect();
+    drop(all_nodes);
     let mut interior_start = out_pos.len();
     for v in 0..n {
         if is_boundary(v) {
@@ -228,7 +269,12 @@ pub(super) fn remesh<F: FnOnce() + Send>(
             dropped += 1;
             continue;
         }
-        if buckets.any_within(&out_pos, c, SAME_NODE * h[v]) {
+        let taken = match status[v] {
+            1 => true,
+            2 => buckets.any_within(&out_pos, c, SAME_NODE * h[v]),
+            _ => false,
+        };
+        if taken {
             merged += 1;
             continue;
         }
@@ -239,19 +285,36 @@ pub(super) fn remesh<F: FnOnce() + Send>(
         out_src.push(v as u32);
     }
     // Vacant nodes: the four lattice neighbours of every interior node, breadth first.
+    // Candidate k of node i (d1, d2, −d1, −d2) is `c + h·d`. Occupancy only grows, so whether
+    // the nodes placed so far already occupy it is found in parallel first (bit k of `occupied`).
+    let (first, placed) = (interior_start, out_pos.len());
+    let arms = |src: u32| {
+        let (d1, d2) = frames[src as usize];
+        [d1, d2, -d1, -d2]
+    };
+    let occupied: Vec<u8> = (first..placed)
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|i| {
+            let (c, hc) = (out_pos[i], out_h[i]);
+            arms(out_src[i])
+                .iter()
+                .enumerate()
+                .fold(0u8, |m, (k, &d)| m | ((buckets.any_within(&out_pos, c + hc * d, FILL_CLEARANCE * hc) as u8) << k))
+        })
+        .collect();
     let mut added = 0;
     let cap = 2 * n + 16;
     while interior_start < out_pos.len() && added < cap {
-        let c = out_pos[interior_start];
-        let src = out_src[interior_start];
-        let (d1, d2) = frames[src as usize];
-        let hc = out_h[interior_start];
+        let i = interior_start;
+        let (c, src, hc) = (out_pos[i], out_src[i], out_h[i]);
+        let pre = if i < placed { occupied[i - first] } else { 0 };
         interior_start += 1;
-        for d in [d1, d2, -d1, -d2] {
+        for (k, d) in arms(src).into_iter().enumerate() {
             let cand = c + hc * d;
             // Occupied at the node's own pitch first (cheap, and true for nearly every
             // candidate), then at the candidate's.
-            if buckets.any_within(&out_pos, cand, FILL_CLEARANCE * hc) {
+            if pre & (1 << k) != 0 || buckets.any_within(&out_pos, cand, FILL_CLEARANCE * hc) {
                 continue;
             }
             let hk = spacing(cand)?;
