@@ -196,35 +196,44 @@ pub(super) fn remesh<F: FnOnce() + Send>(
     alongside: F,
 ) -> Result<Remeshed> {
     let n = pos.len();
-    let q = position_field(pos, g, frames, h, kind, sweeps);
-    let (h_min, h_max) = h.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
-    let (mut lo, mut hi) = (pos[0], pos[0]);
-    for &p in pos {
-        lo = lo.min(p);
-        hi = hi.max(p);
-    }
-    let pad = DVec2::splat(h_max);
-    // Cells of half the median pitch: a query then scans a few cells wherever the pitch is
-    // within a few times the median (at h_min cells would make coarse regions scan hundreds).
-    let mut hs = h.to_vec();
-    let mid = hs.len() / 2;
-    let h_med = *hs.select_nth_unstable_by(mid, f64::total_cmp).1;
-    let mut buckets = Buckets::new(lo - pad, hi + pad, (SAME_NODE * h_med).max(SAME_NODE * h_min), 4 * n + 1024);
-    // New vertex set: boundary vertices first, in index order.
-    let mut new_of = vec![NONE; n];
-    let mut out_pos: Vec<DVec2> = Vec::with_capacity(n);
-    let mut out_h: Vec<f64> = Vec::with_capacity(n);
-    let mut out_src: Vec<u32> = Vec::with_capacity(n);
     let is_boundary = |v: usize| kind[v] != Kind::Interior;
-    for v in 0..n {
-        if is_boundary(v) {
-            new_of[v] = out_pos.len() as u32;
-            buckets.insert(pos[v], out_pos.len() as u32);
-            out_pos.push(pos[v]);
-            out_h.push(h[v]);
-            out_src.push(v as u32);
-        }
-    }
+    // The bucket grids and the boundary vertices are set up while the position field's
+    // (sequential) breadth-first pass runs.
+    let (q, (mut buckets, mut all_nodes, mut new_of, mut out_pos, mut out_h, mut out_src)) = rayon::join(
+        || position_field(pos, g, frames, h, kind, sweeps),
+        || {
+            let (h_min, h_max) = h.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+            let (mut lo, mut hi) = (pos[0], pos[0]);
+            for &p in pos {
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+            let pad = DVec2::splat(h_max);
+            // Cells of half the median pitch: a query then scans a few cells wherever the
+            // pitch is within a few times the median (at h_min cells would make coarse
+            // regions scan hundreds).
+            let mut hs = h.to_vec();
+            let mid = hs.len() / 2;
+            let h_med = *hs.select_nth_unstable_by(mid, f64::total_cmp).1;
+            let grid = || Buckets::new(lo - pad, hi + pad, (SAME_NODE * h_med).max(SAME_NODE * h_min), 4 * n + 1024);
+            let mut buckets = grid();
+            // New vertex set: boundary vertices first, in index order.
+            let mut new_of = vec![NONE; n];
+            let mut out_pos: Vec<DVec2> = Vec::with_capacity(n);
+            let mut out_h: Vec<f64> = Vec::with_capacity(n);
+            let mut out_src: Vec<u32> = Vec::with_capacity(n);
+            for v in 0..n {
+                if is_boundary(v) {
+                    new_of[v] = out_pos.len() as u32;
+                    buckets.insert(pos[v], out_pos.len() as u32);
+                    out_pos.push(pos[v]);
+                    out_h.push(h[v]);
+                    out_src.push(v as u32);
+                }
+            }
+            (buckets, grid(), new_of, out_pos, out_h, out_src)
+        },
+    );
     let (mut merged, mut dropped) = (0, 0);
     // Interior vertices move to their nodes; one vertex per node.
     let nodes: Vec<DVec2> = (0..n).into_par_iter().map(|v| nearest_node(q[v], pos[v], frames[v].0, frames[v].1, h[v])).collect();
@@ -237,7 +246,6 @@ pub(super) fn remesh<F: FnOnce() + Send>(
     // within SAME_NODE·h of it. Both only grow, so in parallel first: 1 = a boundary vertex is
     // that near (all of `buckets` now), 2 = some earlier vertex's node is, 3 = neither (free);
     // only 2 needs the query in order.
-    let mut all_nodes = Buckets::new(lo - pad, hi + pad, (SAME_NODE * h_med).max(SAME_NODE * h_min), 4 * n + 1024);
     for (v, &c) in nodes.iter().enumerate() {
         all_nodes.insert(c, v as u32);
     }

@@ -955,15 +955,17 @@ pub fn align(
     // single-threaded.
     let mut before = None;
     let remeshed = if options.remesh {
-        let (nb_start, nb) = w.neighbours();
+        let ((nb_start, nb), (frames, loops)) = rayon::join(
+            || w.neighbours(),
+            || (w.d1.par_iter().map(|&d| (d, d.perp())).collect::<Vec<(DVec2, DVec2)>>(), mesh.boundary_loops()),
+        );
         let g = lattice::Graph { start: &nb_start, items: &nb };
-        let frames: Vec<(DVec2, DVec2)> = w.d1.iter().map(|&d| (d, d.perp())).collect();
         let (wr, before) = (&w, &mut before);
         Some(lattice::remesh(
             &w.pos,
             &g,
             &kind,
-            &mesh.boundary_loops(),
+            &loops,
             shape,
             &frames,
             &w.h,
@@ -996,8 +998,7 @@ pub fn align(
     for it in 0..iters {
         let (alpha, beta) = options.schedule(it, iters);
         if connectivity_changed {
-            (fr.nb_start, fr.nb) = w.neighbours();
-            (inc_start, inc) = w.incident();
+            ((fr.nb_start, fr.nb), (inc_start, inc)) = rayon::join(|| w.neighbours(), || w.incident());
         }
         let proposals: Vec<DVec2> = (0..n)
             .into_par_iter()
