@@ -377,12 +377,15 @@ pub(super) fn remesh<F: FnOnce() + Send>(
     Ok(Remeshed { pos: pos2, tris, adj, kind: kind2, h: h2, angles: angles2, merged, dropped, added })
 }
 
+/// Triangles and, per triangle, the triangles across its three sides.
+type TrisAdj = (Vec<[u32; 3]>, Vec<[u32; 3]>);
+
 /// CCW triangles of the constrained Delaunay triangulation of `pos` with every loop edge as a
 /// constraint, keeping the faces reached from the left of the loop edges without crossing one,
 /// and their adjacency (`adj[t][k]`: the triangle across side (t[k], t[k+1]), `NONE` on the
 /// boundary). Canonical order: each triangle starts at its least vertex, sorted. `alongside`
 /// runs on another thread during spade's (single-threaded) bulk load.
-fn constrained_delaunay<F: FnOnce() + Send>(pos: &[DVec2], loops: &[Vec<u32>], alongside: F) -> Result<(Vec<[u32; 3]>, Vec<[u32; 3]>)> {
+fn constrained_delaunay<F: FnOnce() + Send>(pos: &[DVec2], loops: &[Vec<u32>], alongside: F) -> Result<TrisAdj> {
     // `+ 0.0` turns −0 into +0 (the same point to spade), as the presort requires.
     let mut verts: Vec<Vx> = pos.par_iter().enumerate().map(|(i, p)| Vx { p: Point2::new(p.x + 0.0, p.y + 0.0), id: i as u32 }).collect();
     // Put in the order spade's bulk load sorts into, in parallel (its own sort then finds it
