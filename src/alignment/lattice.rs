@@ -13,7 +13,7 @@ use crate::shape::TargetShape;
 use crate::triangulation::Vx;
 use glam::DVec2;
 use rayon::prelude::*;
-use spade::handles::FixedVertexHandle;
+use spade::handles::{FixedFaceHandle, FixedVertexHandle, InnerTag};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation as _};
 
 /// Nodes closer than this many pitches are the same node (distinct nodes are one pitch apart).
@@ -126,16 +126,31 @@ impl Buckets {
         self.head[k] = id;
     }
     fn any_within(&self, pts: &[DVec2], p: DVec2, r: f64) -> bool {
-        let (lo, hi) = (self.cell(p - DVec2::splat(r)), self.cell(p + DVec2::splat(r)));
+        self.any_within_where(pts, p, r, |_| true)
+    }
+    /// Is any point `k` with `keep(k)` within `r` of `p`? The cell of `p` is looked at first
+    /// (where a hit nearly always is), then the others.
+    fn any_within_where(&self, pts: &[DVec2], p: DVec2, r: f64, keep: impl Fn(u32) -> bool) -> bool {
         let r2 = r * r;
+        let hit_in = |cell: usize| {
+            let mut k = self.head[cell];
+            while k != NONE {
+                if pts[k as usize].distance_squared(p) < r2 && keep(k) {
+                    return true;
+                }
+                k = self.next[k as usize];
+            }
+            false
+        };
+        let (c0, r0) = self.cell(p);
+        if hit_in(r0 * self.cols + c0) {
+            return true;
+        }
+        let (lo, hi) = (self.cell(p - DVec2::splat(r)), self.cell(p + DVec2::splat(r)));
         for row in lo.1..=hi.1 {
             for col in lo.0..=hi.0 {
-                let mut k = self.head[row * self.cols + col];
-                while k != NONE {
-                    if pts[k as usize].distance_squared(p) < r2 {
-                        return true;
-                    }
-                    k = self.next[k as usize];
+                if (col, row) != (c0, r0) && hit_in(row * self.cols + col) {
+                    return true;
                 }
             }
         }
@@ -147,6 +162,8 @@ impl Buckets {
 pub(super) struct Remeshed {
     pub pos: Vec<DVec2>,
     pub tris: Vec<[u32; 3]>,
+    /// `adj[t][k]`: the triangle across side (tris[t][k], tris[t][k+1]), `NONE` on the boundary.
+    pub adj: Vec<[u32; 3]>,
     pub kind: Vec<Kind>,
     pub h: Vec<f64>,
     pub angles: Vec<f64>,
@@ -163,8 +180,9 @@ pub(super) struct Remeshed {
 /// cross angle; `loops`: the mesh's boundary loops (mesh to the left). Boundary vertices are
 /// kept where they are (their `kind` carried over). A node takes the cross of the vertex it
 /// comes from (a filled node that of the node it was found from) and the spacing where it is.
+/// `alongside` runs on another thread during the (single-threaded) bulk load of the nodes.
 #[allow(clippy::too_many_arguments)]
-pub(super) fn remesh(
+pub(super) fn remesh<F: FnOnce() + Send>(
     pos: &[DVec2],
     g: &Graph,
     kind: &[Kind],
@@ -175,37 +193,47 @@ pub(super) fn remesh(
     angles: &[f64],
     spacing: &dyn Fn(DVec2) -> Result<f64>,
     sweeps: usize,
+    alongside: F,
 ) -> Result<Remeshed> {
     let n = pos.len();
-    let q = position_field(pos, g, frames, h, kind, sweeps);
-    let (h_min, h_max) = h.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
-    let (mut lo, mut hi) = (pos[0], pos[0]);
-    for &p in pos {
-        lo = lo.min(p);
-        hi = hi.max(p);
-    }
-    let pad = DVec2::splat(h_max);
-    // Cells of half the median pitch: a query then scans a few cells wherever the pitch is
-    // within a few times the median (at h_min cells would make coarse regions scan hundreds).
-    let mut hs = h.to_vec();
-    let mid = hs.len() / 2;
-    let h_med = *hs.select_nth_unstable_by(mid, f64::total_cmp).1;
-    let mut buckets = Buckets::new(lo - pad, hi + pad, (SAME_NODE * h_med).max(SAME_NODE * h_min), 4 * n + 1024);
-    // New vertex set: boundary vertices first, in index order.
-    let mut new_of = vec![NONE; n];
-    let mut out_pos: Vec<DVec2> = Vec::with_capacity(n);
-    let mut out_h: Vec<f64> = Vec::with_capacity(n);
-    let mut out_src: Vec<u32> = Vec::with_capacity(n);
     let is_boundary = |v: usize| kind[v] != Kind::Interior;
-    for v in 0..n {
-        if is_boundary(v) {
-            new_of[v] = out_pos.len() as u32;
-            buckets.insert(pos[v], out_pos.len() as u32);
-            out_pos.push(pos[v]);
-            out_h.push(h[v]);
-            out_src.push(v as u32);
-        }
-    }
+    // The bucket grids and the boundary vertices are set up while the position field's
+    // (sequential) breadth-first pass runs.
+    let (q, (mut buckets, mut all_nodes, mut new_of, mut out_pos, mut out_h, mut out_src)) = rayon::join(
+        || position_field(pos, g, frames, h, kind, sweeps),
+        || {
+            let (h_min, h_max) = h.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+            let (mut lo, mut hi) = (pos[0], pos[0]);
+            for &p in pos {
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+            let pad = DVec2::splat(h_max);
+            // Cells of half the median pitch: a query then scans a few cells wherever the
+            // pitch is within a few times the median (at h_min cells would make coarse
+            // regions scan hundreds).
+            let mut hs = h.to_vec();
+            let mid = hs.len() / 2;
+            let h_med = *hs.select_nth_unstable_by(mid, f64::total_cmp).1;
+            let grid = || Buckets::new(lo - pad, hi + pad, (SAME_NODE * h_med).max(SAME_NODE * h_min), 4 * n + 1024);
+            let mut buckets = grid();
+            // New vertex set: boundary vertices first, in index order.
+            let mut new_of = vec![NONE; n];
+            let mut out_pos: Vec<DVec2> = Vec::with_capacity(n);
+            let mut out_h: Vec<f64> = Vec::with_capacity(n);
+            let mut out_src: Vec<u32> = Vec::with_capacity(n);
+            for v in 0..n {
+                if is_boundary(v) {
+                    new_of[v] = out_pos.len() as u32;
+                    buckets.insert(pos[v], out_pos.len() as u32);
+                    out_pos.push(pos[v]);
+                    out_h.push(h[v]);
+                    out_src.push(v as u32);
+                }
+            }
+            (buckets, grid(), new_of, out_pos, out_h, out_src)
+        },
+    );
     let (mut merged, mut dropped) = (0, 0);
     // Interior vertices move to their nodes; one vertex per node.
     let nodes: Vec<DVec2> = (0..n).into_par_iter().map(|v| nearest_node(q[v], pos[v], frames[v].0, frames[v].1, h[v])).collect();
@@ -214,6 +242,31 @@ pub(super) fn remesh(
         .with_min_len(1024)
         .map(|v| !is_boundary(v) && shape.signed_distance(nodes[v]) <= -BOUNDARY_MARGIN * h[v])
         .collect();
+    // A vertex's node is taken iff a boundary vertex or an earlier vertex's accepted node lies
+    // within SAME_NODE·h of it. Both only grow, so in parallel first: 1 = a boundary vertex is
+    // that near (all of `buckets` now), 2 = some earlier vertex's node is, 3 = neither (free);
+    // only 2 needs the query in order.
+    for (v, &c) in nodes.iter().enumerate() {
+        all_nodes.insert(c, v as u32);
+    }
+    let status: Vec<u8> = (0..n)
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|v| {
+            if !inside[v] {
+                return 0;
+            }
+            let r = SAME_NODE * h[v];
+            if buckets.any_within(&out_pos, nodes[v], r) {
+                1
+            } else if all_nodes.any_within_where(&nodes, nodes[v], r, |u| (u as usize) < v && inside[u as usize]) {
+                2
+            } else {
+                3
+            }
+        })
+        .collect();
+    drop(all_nodes);
     let mut interior_start = out_pos.len();
     for v in 0..n {
         if is_boundary(v) {
@@ -224,7 +277,12 @@ pub(super) fn remesh(
             dropped += 1;
             continue;
         }
-        if buckets.any_within(&out_pos, c, SAME_NODE * h[v]) {
+        let taken = match status[v] {
+            1 => true,
+            2 => buckets.any_within(&out_pos, c, SAME_NODE * h[v]),
+            _ => false,
+        };
+        if taken {
             merged += 1;
             continue;
         }
@@ -235,19 +293,36 @@ pub(super) fn remesh(
         out_src.push(v as u32);
     }
     // Vacant nodes: the four lattice neighbours of every interior node, breadth first.
+    // Candidate k of node i (d1, d2, −d1, −d2) is `c + h·d`. Occupancy only grows, so whether
+    // the nodes placed so far already occupy it is found in parallel first (bit k of `occupied`).
+    let (first, placed) = (interior_start, out_pos.len());
+    let arms = |src: u32| {
+        let (d1, d2) = frames[src as usize];
+        [d1, d2, -d1, -d2]
+    };
+    let occupied: Vec<u8> = (first..placed)
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|i| {
+            let (c, hc) = (out_pos[i], out_h[i]);
+            arms(out_src[i])
+                .iter()
+                .enumerate()
+                .fold(0u8, |m, (k, &d)| m | ((buckets.any_within(&out_pos, c + hc * d, FILL_CLEARANCE * hc) as u8) << k))
+        })
+        .collect();
     let mut added = 0;
     let cap = 2 * n + 16;
     while interior_start < out_pos.len() && added < cap {
-        let c = out_pos[interior_start];
-        let src = out_src[interior_start];
-        let (d1, d2) = frames[src as usize];
-        let hc = out_h[interior_start];
+        let i = interior_start;
+        let (c, src, hc) = (out_pos[i], out_src[i], out_h[i]);
+        let pre = if i < placed { occupied[i - first] } else { 0 };
         interior_start += 1;
-        for d in [d1, d2, -d1, -d2] {
+        for (k, d) in arms(src).into_iter().enumerate() {
             let cand = c + hc * d;
             // Occupied at the node's own pitch first (cheap, and true for nearly every
             // candidate), then at the candidate's.
-            if buckets.any_within(&out_pos, cand, FILL_CLEARANCE * hc) {
+            if pre & (1 << k) != 0 || buckets.any_within(&out_pos, cand, FILL_CLEARANCE * hc) {
                 continue;
             }
             let hk = spacing(cand)?;
@@ -262,7 +337,7 @@ pub(super) fn remesh(
         }
     }
     let loops: Vec<Vec<u32>> = loops.iter().map(|l| l.iter().map(|&v| new_of[v as usize]).collect()).collect();
-    let tris = constrained_delaunay(&out_pos, &loops)?;
+    let (tris, adj) = constrained_delaunay(&out_pos, &loops, alongside)?;
     // Compact: nodes that ended up outside every kept face (between a boundary chord and its
     // ring) are dropped.
     let mut used = vec![false; out_pos.len()];
@@ -299,19 +374,25 @@ pub(super) fn remesh(
         }
     }
     let tris = tris.into_par_iter().map(|t| t.map(|v| remap[v as usize])).collect();
-    Ok(Remeshed { pos: pos2, tris, kind: kind2, h: h2, angles: angles2, merged, dropped, added })
+    Ok(Remeshed { pos: pos2, tris, adj, kind: kind2, h: h2, angles: angles2, merged, dropped, added })
 }
 
+/// Triangles and, per triangle, the triangles across its three sides.
+type TrisAdj = (Vec<[u32; 3]>, Vec<[u32; 3]>);
+
 /// CCW triangles of the constrained Delaunay triangulation of `pos` with every loop edge as a
-/// constraint, keeping the faces reached from the left of the loop edges without crossing one.
-fn constrained_delaunay(pos: &[DVec2], loops: &[Vec<u32>]) -> Result<Vec<[u32; 3]>> {
+/// constraint, keeping the faces reached from the left of the loop edges without crossing one,
+/// and their adjacency (`adj[t][k]`: the triangle across side (t[k], t[k+1]), `NONE` on the
+/// boundary). Canonical order: each triangle starts at its least vertex, sorted. `alongside`
+/// runs on another thread during spade's (single-threaded) bulk load.
+fn constrained_delaunay<F: FnOnce() + Send>(pos: &[DVec2], loops: &[Vec<u32>], alongside: F) -> Result<TrisAdj> {
     // `+ 0.0` turns −0 into +0 (the same point to spade), as the presort requires.
     let mut verts: Vec<Vx> = pos.par_iter().enumerate().map(|(i, p)| Vx { p: Point2::new(p.x + 0.0, p.y + 0.0), id: i as u32 }).collect();
     // Put in the order spade's bulk load sorts into, in parallel (its own sort then finds it
     // done; the triangulation does not change).
     crate::triangulation::presort_for_bulk_load(&mut verts);
-    let mut cdt: ConstrainedDelaunayTriangulation<Vx> = ConstrainedDelaunayTriangulation::bulk_load(verts)
-        .map_err(|e| Error::Internal(format!("lattice remesh: spade rejected the nodes: {e:?}")))?;
+    let (cdt, ()) = rayon::join(|| ConstrainedDelaunayTriangulation::<Vx>::bulk_load(verts), alongside);
+    let mut cdt = cdt.map_err(|e| Error::Internal(format!("lattice remesh: spade rejected the nodes: {e:?}")))?;
     if cdt.num_vertices() != pos.len() {
         return Err(Error::Internal("lattice remesh: coincident nodes".into()));
     }
@@ -334,6 +415,9 @@ fn constrained_delaunay(pos: &[DVec2], loops: &[Vec<u32>]) -> Result<Vec<[u32; 3
             }
         }
     }
+    // Kept faces, by spade face index (index 0 is the outer face).
+    let nfa = cdt.num_all_faces();
+    let mut inside = vec![false; nfa];
     // Fast path: when the far side of every boundary edge is the outer face (a domain without
     // holes whose hull is its boundary), every inner face is inside.
     let mut only_outer = true;
@@ -347,64 +431,62 @@ fn constrained_delaunay(pos: &[DVec2], loops: &[Vec<u32>]) -> Result<Vec<[u32; 3
         }
     }
     if only_outer {
-        const CHUNK: usize = 1 << 14;
-        let nf = cdt.num_inner_faces();
-        let chunks: Vec<Vec<[u32; 3]>> = (0..nf.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                cdt.fixed_inner_faces()
-                    .skip(c * CHUNK)
-                    .take(CHUNK)
-                    .map(|f| {
-                        let mut t = cdt.face(f).vertices().map(|v| id_of[v.fix().index()]);
-                        let k = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
-                        t.rotate_left(k);
-                        t
-                    })
-                    .collect()
-            })
-            .collect();
-        let mut tris = chunks.concat();
-        tris.par_sort_unstable();
-        return Ok(tris);
-    }
-    let nfa = cdt.num_all_faces();
-    let mut inside = vec![false; nfa];
-    let mut stack = Vec::new();
-    for l in loops {
-        for i in 0..l.len() {
-            let (a, b) = (handle[l[i] as usize], handle[l[(i + 1) % l.len()] as usize]);
-            let d = cdt
-                .get_edge_from_neighbors(FixedVertexHandle::from_index(a), FixedVertexHandle::from_index(b))
-                .ok_or_else(|| Error::Internal("lattice remesh: boundary edge missing".into()))?;
-            let f = d.face().as_inner().ok_or_else(|| Error::Internal("lattice remesh: a boundary edge faces outwards".into()))?;
-            let fi = f.fix();
-            if !inside[fi.index()] {
-                inside[fi.index()] = true;
-                stack.push(fi);
+        inside[1..].fill(true);
+    } else {
+        let mut stack = Vec::new();
+        for l in loops {
+            for i in 0..l.len() {
+                let (a, b) = (handle[l[i] as usize], handle[l[(i + 1) % l.len()] as usize]);
+                let d = cdt
+                    .get_edge_from_neighbors(FixedVertexHandle::from_index(a), FixedVertexHandle::from_index(b))
+                    .ok_or_else(|| Error::Internal("lattice remesh: boundary edge missing".into()))?;
+                let f = d.face().as_inner().ok_or_else(|| Error::Internal("lattice remesh: a boundary edge faces outwards".into()))?;
+                let fi = f.fix();
+                if !inside[fi.index()] {
+                    inside[fi.index()] = true;
+                    stack.push(fi);
+                }
+            }
+        }
+        while let Some(fi) = stack.pop() {
+            for e in cdt.face(fi).adjacent_edges() {
+                if e.is_constraint_edge() {
+                    continue;
+                }
+                let g = e.rev().face().as_inner().ok_or_else(|| Error::Internal("lattice remesh: the boundary is not closed".into()))?;
+                let gi = g.fix();
+                if !inside[gi.index()] {
+                    inside[gi.index()] = true;
+                    stack.push(gi);
+                }
             }
         }
     }
-    let mut tris = Vec::new();
-    while let Some(fi) = stack.pop() {
-        let face = cdt.face(fi);
-        let mut t = face.vertices().map(|v| id_of[v.fix().index()]);
-        let k = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
-        t.rotate_left(k);
-        tris.push(t);
-        for e in face.adjacent_edges() {
-            if e.is_constraint_edge() {
-                continue;
-            }
-            let g = e.rev().face().as_inner().ok_or_else(|| Error::Internal("lattice remesh: the boundary is not closed".into()))?;
-            let gi = g.fix();
-            if !inside[gi.index()] {
-                inside[gi.index()] = true;
-                stack.push(gi);
-            }
-        }
+    // Per kept face: its spade index, its triangle and the kept spade faces across its sides
+    // (side k of spade's face runs from vertex k to k + 1), rotated to start at the least vertex.
+    let faces: Vec<FixedFaceHandle<InnerTag>> = cdt.fixed_inner_faces().filter(|f| inside[f.index()]).collect();
+    let mut rows: Vec<([u32; 3], [u32; 3], u32)> = faces
+        .par_iter()
+        .with_min_len(4096)
+        .map(|&f| {
+            let es = cdt.face(f).adjacent_edges();
+            let t = es.map(|e| id_of[e.from().fix().index()]);
+            let a = es.map(|e| match e.rev().face().as_inner() {
+                Some(g) if inside[g.fix().index()] => g.fix().index() as u32,
+                _ => NONE,
+            });
+            let k = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
+            let rot = |x: [u32; 3]| [x[k], x[(k + 1) % 3], x[(k + 2) % 3]];
+            (rot(t), rot(a), f.index() as u32)
+        })
+        .collect();
+    // A canonical order (spade's face ids depend on its insertion history; triangles are distinct).
+    rows.par_sort_unstable_by_key(|r| r.0);
+    let mut rank = vec![NONE; nfa];
+    for (i, r) in rows.iter().enumerate() {
+        rank[r.2 as usize] = i as u32;
     }
-    // A canonical order (the flood fill's is deterministic too, but depends on spade's face ids).
-    tris.par_sort_unstable();
-    Ok(tris)
+    let adj = rows.par_iter().with_min_len(4096).map(|r| r.1.map(|g| if g == NONE { NONE } else { rank[g as usize] })).collect();
+    let tris = rows.into_par_iter().with_min_len(4096).map(|r| r.0).collect();
+    Ok((tris, adj))
 }
