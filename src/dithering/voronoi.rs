@@ -41,13 +41,15 @@ impl HasPosition for Site {
 }
 
 /// Weighted moments of one cell. `mass` = ∫n; `centroid` = ∫w·x / ∫w (the site when mass = 0);
-/// `axis`, `sigma`: principal direction and standard deviation along it.
+/// `axis`, `sigma`: principal direction and standard deviation along it; `sigma2`: standard
+/// deviation across it.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct CellMoments {
     pub mass: f64,
     pub centroid: DVec2,
     pub axis: DVec2,
     pub sigma: f64,
+    pub sigma2: f64,
 }
 
 fn triangulate(points: &[DVec2]) -> Result<(DelaunayTriangulation<Site>, Vec<u32>)> {
@@ -136,16 +138,39 @@ struct SiteGrid {
     idx: Vec<u32>,
     /// Site position of each slot (bucket order, for locality).
     pos: Vec<DVec2>,
+    /// Scratch of the build (each site's bucket, the fill cursors), kept for reuse.
+    bucket: Vec<u32>,
+    fill: Vec<u32>,
+}
+
+/// The big arrays of a [`SiteGrid`], kept between Voronoi passes: reallocating (and faulting in)
+/// tens of MB every LBG round costs more than the counting sort itself.
+#[derive(Default)]
+pub(crate) struct GridBuffers {
+    start: Vec<u32>,
+    idx: Vec<u32>,
+    pos: Vec<DVec2>,
+    bucket: Vec<u32>,
+    fill: Vec<u32>,
 }
 
 impl SiteGrid {
+    #[cfg(test)]
     fn new(sites: &[DVec2], min: DVec2, max: DVec2) -> SiteGrid {
+        SiteGrid::with_buffers(sites, min, max, GridBuffers::default())
+    }
+
+    /// The grid of `sites` over [min, max], built in the arrays of `buf` (contents ignored).
+    fn with_buffers(sites: &[DVec2], min: DVec2, max: DVec2, buf: GridBuffers) -> SiteGrid {
         let ext = (max - min).max(DVec2::splat(1e-300));
         // About one site per bucket (measured fastest: the 3×3 block then holds the nearest sites
         // and the rings beyond are mostly skipped by the reach test).
         let size = (ext.x * ext.y / sites.len().max(1) as f64).sqrt().max(ext.max_element() * 1e-6);
         let nx = ((ext.x / size).ceil() as usize).clamp(1, 1 << 15);
         let ny = ((ext.y / size).ceil() as usize).clamp(1, 1 << 15);
+        let GridBuffers { mut start, mut idx, mut pos, mut bucket, mut fill } = buf;
+        start.clear();
+        start.resize(nx * ny + 1, 0);
         let mut g = SiteGrid {
             min,
             max,
@@ -154,27 +179,39 @@ impl SiteGrid {
             inv: 1.0 / size,
             nx,
             ny,
-            start: vec![0; nx * ny + 1],
+            start,
             idx: Vec::new(),
             pos: Vec::new(),
+            bucket: Vec::new(),
+            fill: Vec::new(),
         };
-        let bucket: Vec<u32> = sites.par_iter().with_min_len(4096).map(|&p| g.bucket(p) as u32).collect();
+        sites.par_iter().with_min_len(4096).map(|&p| g.bucket(p) as u32).collect_into_vec(&mut bucket);
         for &b in &bucket {
             g.start[b as usize + 1] += 1;
         }
         for b in 0..nx * ny {
             g.start[b + 1] += g.start[b];
         }
-        let mut fill = g.start[..nx * ny].to_vec();
-        g.idx = vec![0; sites.len()];
-        g.pos = vec![DVec2::ZERO; sites.len()];
+        fill.clear();
+        fill.extend_from_slice(&g.start[..nx * ny]);
+        // Every slot is written below.
+        idx.clear();
+        idx.resize(sites.len(), 0);
+        pos.clear();
+        pos.resize(sites.len(), DVec2::ZERO);
         for (i, &b) in bucket.iter().enumerate() {
             let k = fill[b as usize] as usize;
             fill[b as usize] += 1;
-            g.idx[k] = i as u32;
-            g.pos[k] = sites[i];
+            idx[k] = i as u32;
+            pos[k] = sites[i];
         }
+        (g.idx, g.pos, g.bucket, g.fill) = (idx, pos, bucket, fill);
         g
+    }
+
+    /// The arrays back, for the next grid.
+    fn into_buffers(self) -> GridBuffers {
+        GridBuffers { start: self.start, idx: self.idx, pos: self.pos, bucket: self.bucket, fill: self.fill }
     }
 
     #[inline]
@@ -477,106 +514,147 @@ pub(crate) fn cell_moments<W>(dom: &Domain, sites: &[DVec2], weight: &W, power: 
 where
     W: Fn(DVec2) -> f64 + Sync,
 {
+    let mut out = Vec::new();
+    cell_moments_into(dom, sites, None, weight, power, &mut GridBuffers::default(), &mut out);
+    Ok(out)
+}
+
+/// [`cell_moments`] of the sites `subset` (indices into `sites`; every site when `None`) into
+/// `out` (in subset order), the Voronoi cells still those of all `sites`. `grid` and `out` keep
+/// their allocations from one call to the next.
+pub(crate) fn cell_moments_into<W>(
+    dom: &Domain,
+    sites: &[DVec2],
+    subset: Option<&[u32]>,
+    weight: &W,
+    power: i32,
+    grid: &mut GridBuffers,
+    out: &mut Vec<CellMoments>,
+) where
+    W: Fn(DVec2) -> f64 + Sync,
+{
     let b = dom.bbox;
-    let grid = SiteGrid::new(sites, b.min, b.max);
-    let moments = (0..sites.len())
-        .into_par_iter()
-        .with_min_len(256)
-        .map_init(
-            || (Vec::with_capacity(32), Vec::with_capacity(32)),
-            |(clipped, mid), i| {
-                let s = sites[i];
-                let none = CellMoments { mass: 0.0, centroid: s, axis: DVec2::X, sigma: 0.0 };
-                if !grid.cell(i as u32, s, clipped) {
-                    return none;
+    let g = SiteGrid::with_buffers(sites, b.min, b.max, std::mem::take(grid));
+    let init = || (Vec::with_capacity(32), Vec::with_capacity(32));
+    match subset {
+        None => (0..sites.len())
+            .into_par_iter()
+            .with_min_len(256)
+            .map_init(init, |(clipped, mid), i| cell_moment(dom, &g, sites, weight, power, i, clipped, mid))
+            .collect_into_vec(out),
+        Some(subset) => subset
+            .par_iter()
+            .with_min_len(256)
+            .map_init(init, |(clipped, mid), &i| cell_moment(dom, &g, sites, weight, power, i as usize, clipped, mid))
+            .collect_into_vec(out),
+    }
+    *grid = g.into_buffers();
+}
+
+/// The moments of site `i`'s cell (see [`cell_moments`]); `clipped`, `mid` are scratch.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn cell_moment<W>(
+    dom: &Domain,
+    grid: &SiteGrid,
+    sites: &[DVec2],
+    weight: &W,
+    power: i32,
+    i: usize,
+    clipped: &mut Vec<DVec2>,
+    mid: &mut Vec<(DVec2, f64)>,
+) -> CellMoments
+where
+    W: Fn(DVec2) -> f64,
+{
+    let s = sites[i];
+    let none = CellMoments { mass: 0.0, centroid: s, axis: DVec2::X, sigma: 0.0, sigma2: 0.0 };
+    if !grid.cell(i as u32, s, clipped) {
+        return none;
+    }
+    let (mut lo, mut hi) = (clipped[0], clipped[0]);
+    for p in clipped.iter() {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    let interior = dom.box_clear(lo, hi);
+    let mut acc = Acc::default();
+    let n = clipped.len();
+    if interior {
+        // The midpoint (s + c_k)/2 is shared by the two fan triangles at c_k.
+        mid.clear();
+        mid.extend(clipped.iter().map(|&c| {
+            let q = (s + c) * 0.5;
+            (q, weight(q))
+        }));
+        // Each fan triangle gives a third of its area to its edge midpoint and to the
+        // two shared midpoints; a shared midpoint's two thirds are summed first.
+        let mut share_prev = 0.0; // from the triangle before vertex k
+        let mut share_first = 0.0; // vertex 0's share from triangle 0
+        for k in 0..n {
+            let k2 = if k + 1 == n { 0 } else { k + 1 };
+            let (p1, p2) = (clipped[k], clipped[k2]);
+            let area = 0.5 * (p1 - s).perp_dot(p2 - s);
+            let da = if area > 0.0 { area * (1.0 / 3.0) } else { 0.0 };
+            if da > 0.0 {
+                let q = (p1 + p2) * 0.5;
+                acc.add(q, weight(q), da, power);
+            }
+            if k == 0 {
+                share_first = da;
+            } else {
+                let w = share_prev + da;
+                if w > 0.0 {
+                    acc.add(mid[k].0, mid[k].1, w, power);
                 }
-                let (mut lo, mut hi) = (clipped[0], clipped[0]);
-                for p in clipped.iter() {
-                    lo = lo.min(*p);
-                    hi = hi.max(*p);
-                }
-                let interior = dom.box_clear(lo, hi);
-                let mut acc = Acc::default();
-                let n = clipped.len();
-                if interior {
-                    // The midpoint (s + c_k)/2 is shared by the two fan triangles at c_k.
-                    mid.clear();
-                    mid.extend(clipped.iter().map(|&c| {
-                        let q = (s + c) * 0.5;
-                        (q, weight(q))
-                    }));
-                    // Each fan triangle gives a third of its area to its edge midpoint and to the
-                    // two shared midpoints; a shared midpoint's two thirds are summed first.
-                    let mut share_prev = 0.0; // from the triangle before vertex k
-                    let mut share_first = 0.0; // vertex 0's share from triangle 0
-                    for k in 0..n {
-                        let k2 = if k + 1 == n { 0 } else { k + 1 };
-                        let (p1, p2) = (clipped[k], clipped[k2]);
-                        let area = 0.5 * (p1 - s).perp_dot(p2 - s);
-                        let da = if area > 0.0 { area * (1.0 / 3.0) } else { 0.0 };
-                        if da > 0.0 {
-                            let q = (p1 + p2) * 0.5;
-                            acc.add(q, weight(q), da, power);
-                        }
-                        if k == 0 {
-                            share_first = da;
-                        } else {
-                            let w = share_prev + da;
-                            if w > 0.0 {
-                                acc.add(mid[k].0, mid[k].1, w, power);
-                            }
-                        }
-                        share_prev = da;
+            }
+            share_prev = da;
+        }
+        let w = share_prev + share_first;
+        if w > 0.0 {
+            acc.add(mid[0].0, mid[0].1, w, power);
+        }
+    } else {
+        let step = 0.125 / dom.n(s).sqrt();
+        for k in 0..n {
+            let (p1, p2) = (clipped[k], clipped[(k + 1) % n]);
+            let area = 0.5 * (p1 - s).perp_dot(p2 - s);
+            if !(area > 0.0) {
+                continue;
+            }
+            // A fan triangle clear of the boundary is wholly in or out of the shape.
+            if dom.box_clear(s.min(p1).min(p2), s.max(p1).max(p2)) {
+                if dom.inside((s + p1 + p2) * (1.0 / 3.0)) {
+                    let da = area * (1.0 / 3.0);
+                    for q in [(s + p1) * 0.5, (p1 + p2) * 0.5, (s + p2) * 0.5] {
+                        acc.add(q, weight(q), da, power);
                     }
-                    let w = share_prev + share_first;
-                    if w > 0.0 {
-                        acc.add(mid[0].0, mid[0].1, w, power);
-                    }
-                } else {
-                    let step = 0.125 / dom.n(s).sqrt();
-                    for k in 0..n {
-                        let (p1, p2) = (clipped[k], clipped[(k + 1) % n]);
-                        let area = 0.5 * (p1 - s).perp_dot(p2 - s);
-                        if !(area > 0.0) {
-                            continue;
-                        }
-                        // A fan triangle clear of the boundary is wholly in or out of the shape.
-                        if dom.box_clear(s.min(p1).min(p2), s.max(p1).max(p2)) {
-                            if dom.inside((s + p1 + p2) * (1.0 / 3.0)) {
-                                let da = area * (1.0 / 3.0);
-                                for q in [(s + p1) * 0.5, (p1 + p2) * 0.5, (s + p2) * 0.5] {
-                                    acc.add(q, weight(q), da, power);
-                                }
-                            }
-                            continue;
-                        }
-                        let longest = s.distance(p1).max(s.distance(p2)).max(p1.distance(p2));
-                        let m = ((longest / step).ceil() as usize).clamp(1, MAX_PIECES_PER_SIDE);
-                        integrate_masked(dom, weight, power, s, p1, p2, area, m, &mut acc);
-                    }
                 }
-                if !(acc.m > 0.0 && acc.mass > 0.0) {
-                    return none;
-                }
-                let cen = acc.mx / acc.m;
-                let sxx = (acc.mxx / acc.m - cen.x * cen.x).max(0.0);
-                let syy = (acc.myy / acc.m - cen.y * cen.y).max(0.0);
-                let sxy = acc.mxy / acc.m - cen.x * cen.y;
-                let tr = 0.5 * (sxx + syy);
-                let disc = (0.25 * (sxx - syy).powi(2) + sxy * sxy).sqrt();
-                let lam = tr + disc;
-                let axis = if sxy.abs() > 1e-300 || sxx != syy {
-                    let v = DVec2::new(lam - syy, sxy);
-                    let v = if v.length_squared() > 0.0 { v } else { DVec2::new(sxy, lam - sxx) };
-                    v.normalize_or(DVec2::X)
-                } else {
-                    DVec2::X
-                };
-                CellMoments { mass: acc.mass, centroid: cen, axis, sigma: lam.max(0.0).sqrt() }
-            },
-        )
-        .collect();
-    Ok(moments)
+                continue;
+            }
+            let longest = s.distance(p1).max(s.distance(p2)).max(p1.distance(p2));
+            let m = ((longest / step).ceil() as usize).clamp(1, MAX_PIECES_PER_SIDE);
+            integrate_masked(dom, weight, power, s, p1, p2, area, m, &mut acc);
+        }
+    }
+    if !(acc.m > 0.0 && acc.mass > 0.0) {
+        return none;
+    }
+    let cen = acc.mx / acc.m;
+    let sxx = (acc.mxx / acc.m - cen.x * cen.x).max(0.0);
+    let syy = (acc.myy / acc.m - cen.y * cen.y).max(0.0);
+    let sxy = acc.mxy / acc.m - cen.x * cen.y;
+    let tr = 0.5 * (sxx + syy);
+    let disc = (0.25 * (sxx - syy).powi(2) + sxy * sxy).sqrt();
+    let lam = tr + disc;
+    let axis = if sxy.abs() > 1e-300 || sxx != syy {
+        let v = DVec2::new(lam - syy, sxy);
+        let v = if v.length_squared() > 0.0 { v } else { DVec2::new(sxy, lam - sxx) };
+        v.normalize_or(DVec2::X)
+    } else {
+        DVec2::X
+    };
+    CellMoments { mass: acc.mass, centroid: cen, axis, sigma: lam.max(0.0).sqrt(), sigma2: (tr - disc).max(0.0).sqrt() }
 }
 
 /// Centroid rule on the m² sub-triangles of (a, b, c), masked by the shape.
