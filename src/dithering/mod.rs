@@ -269,7 +269,8 @@ pub struct Stipple {
     pub achieved_count: usize,
     pub method: Method,
     /// Iterations run (LBG: Voronoi passes, i.e. split/remove rounds including the converged one,
-    /// plus relaxation; Lloyd rounds, Poisson reruns, 1 for FS).
+    /// plus relaxation, the last of which covers only part of the sites from 10⁵ points on;
+    /// Lloyd rounds, Poisson reruns, 1 for FS).
     pub iterations: usize,
     /// LBG: stopped because (almost) no cell split or was removed — at most 10⁻⁴ of them (2·10⁻³ from 10⁵ points on), so none
     /// below 10⁴ points (false = hit the cap). Others: true.
