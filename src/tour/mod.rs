@@ -40,9 +40,11 @@
 //! Hierholzer variants' bookkeeping plus `O(Σ deg²)` turn evaluations; `O(E log E)` for the MST
 //! algorithms; reading a transition system into a walk is `O(E)`.
 //!
-//! Determinism: every choice has a documented tie-break and no step is parallel or randomised,
-//! so the same graph and options give the identical tour.
+//! Determinism: every choice has a documented tie-break, nothing is randomised, and the
+//! parallel steps (per-vertex costs, the cycle walks, the checks) combine their results in a
+//! fixed order, so the same graph and options give the identical tour for any thread count.
 
+mod cycles;
 mod fleury;
 mod hierholzer;
 mod switching;
@@ -247,24 +249,24 @@ pub fn tour(graph: &PatternGraph, options: &TourOptions, progress: &mut Progress
         Some(s) => walk::component_starts(graph, &slots, s),
         None => (0, Vec::new()),
     };
-    let (circuits, lb): (Vec<Vec<u32>>, Option<f64>) = {
+    let (circuits, lb, pairing): (Vec<Vec<u32>>, Option<f64>, Option<(Vec<u32>, walk::PairTurns)>) = {
         let mut sub = progress.sub(0.0, 0.9);
         match options.algorithm {
-            TourAlgorithm::Hierholzer => (hierholzer::hierholzer(graph, &slots, &starts, false, &mut sub)?, None),
-            TourAlgorithm::HierholzerSmallestTurn => (hierholzer::hierholzer(graph, &slots, &starts, true, &mut sub)?, None),
-            TourAlgorithm::FleurySmallestTurn => (fleury::fleury(graph, &slots, &starts, &mut sub)?, None),
+            TourAlgorithm::Hierholzer => (hierholzer::hierholzer(graph, &slots, &starts, false, &mut sub)?, None, None),
+            TourAlgorithm::HierholzerSmallestTurn => (hierholzer::hierholzer(graph, &slots, &starts, true, &mut sub)?, None, None),
+            TourAlgorithm::FleurySmallestTurn => (fleury::fleury(graph, &slots, &starts, &mut sub)?, None, None),
             TourAlgorithm::StraightMst => {
-                let (c, lb) = switching::mst_circuits(graph, &slots, &starts, components, Allowed::Any, &mut sub)?;
-                (c, Some(lb))
+                let (c, lb, p, turns) = switching::mst_circuits(graph, &slots, &starts, components, Allowed::Any, &mut sub)?;
+                (c, Some(lb), Some((p, turns)))
             }
             TourAlgorithm::NoncrossingMst => {
-                let (c, lb) = switching::mst_circuits(graph, &slots, &starts, components, Allowed::NonCrossing, &mut sub)?;
-                (c, Some(lb))
+                let (c, lb, p, turns) = switching::mst_circuits(graph, &slots, &starts, components, Allowed::NonCrossing, &mut sub)?;
+                (c, Some(lb), Some((p, turns)))
             }
         }
     };
     progress.report(0.9)?;
-    let t = walk::assemble(graph, &slots, &circuits, lb)?;
+    let t = walk::assemble(graph, &slots, &circuits, lb, pairing.as_ref().map(|(p, t)| (&p[..], t)))?;
     progress.report(1.0)?;
     Ok(t)
 }

@@ -71,7 +71,8 @@
 //! vertex non-crossing. Such graphs need not have an A-trail at all; if no non-crossing join is
 //! left, a crossing join is used and counted in `self_crossings`.
 
-use super::walk::{cheapest_pairing, chords_cross, label_curves, non_crossing, read_circuit, small_pairing, Slots};
+use super::cycles::{label_curves, read_circuits};
+use super::walk::{cheapest_pairing, chords_cross, non_crossing, pair_index, pairing_cost, small_pairing, PairTurns, Slots};
 use crate::error::{Error, Result};
 use crate::graph::PatternGraph;
 use crate::progress::Progress;
@@ -81,7 +82,9 @@ use rayon::prelude::*;
 /// allowed pairing at every vertex, then [`merge_curves`]; one circuit per start slot, each as its
 /// leaving slots.
 /// Also returns the lower bound (Σ over vertices of the cheapest pairing's turns), which the
-/// pairing costs computed here give for free.
+/// pairing costs computed here give for free, the final pairing (`partner`, `2·#E` slots) and
+/// the turns between the slots of every vertex of degree 2 or 4, for the metrics.
+#[allow(clippy::type_complexity)]
 pub(super) fn mst_circuits(
     graph: &PatternGraph,
     slots: &Slots,
@@ -89,23 +92,30 @@ pub(super) fn mst_circuits(
     components: usize,
     allowed: Allowed,
     progress: &mut Progress,
-) -> Result<(Vec<Vec<u32>>, f64)> {
+) -> Result<(Vec<Vec<u32>>, f64, Vec<u32>, PairTurns)> {
     let mut partner = vec![u32::MAX; graph.rotation.len()];
     let ok = |p: &[(u8, u8)]| allowed == Allowed::Any || non_crossing(p);
-    // Per 4-valent vertex the costs of its three pairings (straight, then the two smoothings);
-    // per vertex of degree 2 or 4 the allowed choice and the cheapest cost (the lower bound's
-    // term). Others one by one below.
-    let per: Vec<([f64; 3], u8, f64)> = (0..graph.vertex_count() as u32)
+    // Per vertex of degree 2 or 4 the turns between its slots ([`PairTurns`]), the allowed
+    // choice and the cheapest cost (the lower bound's term). Others one by one below.
+    let per: Vec<([f64; 6], u8, f64)> = (0..graph.vertex_count() as u32)
         .into_par_iter()
         .with_min_len(1024)
         .map(|v| {
             let d = graph.degree(v);
             let base = graph.rotation_offsets[v as usize];
             match d {
-                2 => ([0.0; 3], 0, slots.turn(base, base + 1)),
+                2 => {
+                    let t = slots.turn(base, base + 1);
+                    ([t, 0.0, 0.0, 0.0, 0.0, 0.0], 0, t)
+                }
                 4 => {
-                    let c = [0, 1, 2]
-                        .map(|k| small_pairing(4, k).iter().map(|&(i, j)| slots.turn(base + i as u32, base + j as u32)).sum::<f64>());
+                    let mut turns = [0.0; 6];
+                    for i in 0..4u8 {
+                        for j in i + 1..4 {
+                            turns[pair_index(i, j)] = slots.turn(base + i as u32, base + j as u32);
+                        }
+                    }
+                    let c = [0, 1, 2].map(|k| pairing_cost(&turns, k));
                     let mut choice = u8::MAX;
                     for k in 0..3u8 {
                         if ok(small_pairing(4, k)) && (choice == u8::MAX || c[k as usize] < c[choice as usize]) {
@@ -113,9 +123,9 @@ pub(super) fn mst_circuits(
                         }
                     }
                     let lb = c.iter().copied().fold(f64::INFINITY, f64::min);
-                    (c, choice, lb)
+                    (turns, choice, lb)
                 }
-                _ => ([0.0; 3], u8::MAX, f64::NAN),
+                _ => ([0.0; 6], u8::MAX, f64::NAN),
             }
         })
         .collect();
@@ -144,10 +154,11 @@ pub(super) fn mst_circuits(
             lb_v
         };
     }
-    let cost4: Vec<[f64; 3]> = per.into_iter().map(|x| x.0).collect();
-    merge_curves(graph, slots, &mut partner, allowed, components, &cost4, progress)?;
+    let turns = PairTurns(per.into_iter().map(|x| x.0).collect());
+    merge_curves(graph, slots, &mut partner, allowed, components, &turns.0, progress)?;
     let succ = slots.successors(&partner);
-    Ok((starts.iter().map(|&s| read_circuit(graph, &succ, s)).collect(), lb))
+    let circuits = read_circuits(&succ, starts, graph.edge_count());
+    Ok((circuits, lb, partner, turns))
 }
 
 /// Which re-pairings a switch may produce.
@@ -167,6 +178,16 @@ struct Candidate {
     curves: [u32; 2],
 }
 
+/// A key whose unsigned order is `f64::total_cmp`'s.
+fn total_key(x: f64) -> u64 {
+    let b = x.to_bits();
+    if b >> 63 == 1 {
+        !b
+    } else {
+        b | 1 << 63
+    }
+}
+
 fn find(p: &mut [u32], mut x: u32) -> u32 {
     while p[x as usize] != x {
         p[x as usize] = p[p[x as usize] as usize];
@@ -184,7 +205,7 @@ pub(super) fn merge_curves(
     partner: &mut [u32],
     allowed: Allowed,
     components: usize,
-    cost4: &[[f64; 3]],
+    turns4: &[[f64; 6]],
     progress: &mut Progress,
 ) -> Result<usize> {
     let mut switches = 0usize;
@@ -197,13 +218,14 @@ pub(super) fn merge_curves(
             return Ok(switches);
         }
         let succ = slots.successors(partner);
-        let (label, curves) = label_curves(graph, slots, &succ);
+        let labels = label_curves(slots, &succ);
         drop(succ);
+        let curves = labels.count;
         if curves <= components {
             return Ok(switches);
         }
         progress.report(0.0)?;
-        let curve = |s: u32| label[graph.rotation[s as usize].edge as usize];
+        let curve = |s: u32| labels.curve(s);
         let mode = if relax { Allowed::Any } else { allowed };
         let at_vertex = |v: u32, out: &mut Vec<Candidate>| {
             let (lo, hi) = (graph.rotation_offsets[v as usize], graph.rotation_offsets[v as usize + 1]);
@@ -229,7 +251,7 @@ pub(super) fn merge_curves(
                     // Cost of a pairing of two pairs: cached per 4-valent vertex (the pairs are
                     // then all of its slots), else measured.
                     let cost = |x: u32, y: u32, z: u32, w: u32| -> f64 {
-                        if hi - lo == 4 && !cost4.is_empty() {
+                        if hi - lo == 4 && !turns4.is_empty() {
                             let (x, y) = ((x - lo).min(y - lo), (x - lo).max(y - lo));
                             let k = match (x, y) {
                                 (0, 2) | (1, 3) => 0,
@@ -237,7 +259,7 @@ pub(super) fn merge_curves(
                                 _ => 2,
                             };
                             let _ = (z, w);
-                            cost4[v as usize][k]
+                            pairing_cost(&turns4[v as usize], k)
                         } else {
                             slots.turn(x, y) + slots.turn(z, w)
                         }
@@ -290,11 +312,19 @@ pub(super) fn merge_curves(
             }
             return Err(Error::Internal(format!("tour: {curves} curves for {components} components but no vertex joins two of them")));
         }
-        cands.par_sort_unstable_by(|x, y| x.delta.total_cmp(&y.delta).then(x.vertex.cmp(&y.vertex)).then(x.s.cmp(&y.s)));
+        // Order (delta by total_cmp, vertex, s), sorted as compact keys: `total_key` orders as
+        // `total_cmp`, and (delta, vertex) only ties at one vertex of degree ≥ 6.
+        let mut order: Vec<(u64, u32, u32)> =
+            cands.par_iter().enumerate().with_min_len(4096).map(|(i, c)| (total_key(c.delta), c.vertex, i as u32)).collect();
+        order.par_sort_unstable_by(|x, y| (x.0, x.1).cmp(&(y.0, y.1)).then_with(|| cands[x.2 as usize].s.cmp(&cands[y.2 as usize].s)));
         let mut uf: Vec<u32> = (0..curves as u32).collect();
         let mut accepted = Vec::new();
         let mut accepted_joins = 0usize;
-        for c in &cands {
+        for c in order.iter().map(|x| &cands[x.2 as usize]) {
+            // One curve per component left: every later candidate joins a curve to itself.
+            if curves - accepted_joins <= components {
+                break;
+            }
             if c.s.iter().any(|&s| touched[s as usize]) {
                 continue;
             }

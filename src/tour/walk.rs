@@ -24,10 +24,19 @@ pub(crate) struct Slots {
 impl Slots {
     pub(crate) fn new(graph: &PatternGraph) -> Slots {
         use rayon::prelude::*;
-        let mut end_slot = vec![0u32; graph.rotation.len()];
-        for (s, x) in graph.rotation.iter().enumerate() {
-            end_slot[2 * x.edge as usize + x.end as usize] = s as u32;
-        }
+        // Gathered per edge end from its vertex's rotation (degree ≤ MAX_DEGREE, so a short
+        // scan) rather than scattered: parallel, and the same table as the scatter in slot
+        // order would give (last listing wins, 0 if not listed).
+        let end_slot: Vec<u32> = (0..graph.rotation.len())
+            .into_par_iter()
+            .with_min_len(4096)
+            .map(|i| {
+                let x = EdgeEnd { edge: (i / 2) as u32, end: (i % 2) as u8 };
+                let v = graph.edges[i / 2][i % 2] as usize;
+                let (lo, hi) = (graph.rotation_offsets[v] as usize, graph.rotation_offsets[v + 1] as usize);
+                graph.rotation[lo..hi].iter().rposition(|&y| y == x).map_or(0, |k| (lo + k) as u32)
+            })
+            .collect();
         let vertex: Vec<u32> = graph.rotation.par_iter().with_min_len(4096).map(|&x| graph.vertex_at(x)).collect();
         let far = graph.rotation.par_iter().with_min_len(4096).map(|x| end_slot[2 * x.edge as usize + 1 - x.end as usize]).collect();
         let dir = graph.rotation.par_iter().with_min_len(4096).map(|&x| graph.end_direction(x)).collect();
@@ -39,6 +48,10 @@ impl Slots {
     }
     /// Slot at the far end of `s`'s edge (where a walk leaving along `s` arrives).
     pub(crate) fn other(&self, _graph: &PatternGraph, s: u32) -> u32 {
+        self.far[s as usize]
+    }
+    /// Slot at the far end of `s`'s edge.
+    pub(crate) fn far(&self, s: u32) -> u32 {
         self.far[s as usize]
     }
     /// Vertex of slot `s`.
@@ -153,6 +166,28 @@ pub(crate) fn small_pairing(d: usize, k: u8) -> &'static [(u8, u8)] {
     }
 }
 
+/// Index of the slot pair (i, j), i < j < 4, of one vertex in a [`PairTurns`] entry.
+pub(crate) fn pair_index(i: u8, j: u8) -> usize {
+    match (i, j) {
+        (0, 1) => 0,
+        (0, 2) => 1,
+        (0, 3) => 2,
+        (1, 2) => 3,
+        (1, 3) => 4,
+        _ => 5,
+    }
+}
+
+/// Cost of pairing `k` of a 4-valent vertex from its turns: the same sum, in the same order, as
+/// summing [`Slots::turn`] over [`small_pairing`]`(4, k)`.
+pub(crate) fn pairing_cost(turns: &[f64; 6], k: u8) -> f64 {
+    small_pairing(4, k).iter().map(|&(i, j)| turns[pair_index(i, j)]).sum::<f64>()
+}
+
+/// Per vertex (`#V`), the turns [`Slots::turn`]`(base + i, base + j)` between its slots i < j,
+/// at [`pair_index`]`(i, j)`, for vertices of degree 2 or 4 (other entries unused).
+pub(crate) struct PairTurns(pub(crate) Vec<[f64; 6]>);
+
 /// Index and cost of the cheapest allowed pairing at a vertex of degree 2 or 4 whose first slot
 /// is `base`; the straight pairing wins exact ties.
 pub(crate) fn cheapest_small(slots: &Slots, base: u32, d: usize, allowed: &dyn Fn(&Pairing) -> bool) -> Option<(u8, f64)> {
@@ -193,47 +228,6 @@ pub(crate) fn lower_bound_total(graph: &PatternGraph, slots: &Slots) -> f64 {
         })
         .collect();
     costs.iter().sum()
-}
-
-/// Follows `succ` (see [`Slots::successors`]) from leaving slot `start` until it returns: one
-/// closed circuit. `O(length)`.
-pub(crate) fn read_circuit(graph: &PatternGraph, succ: &[u32], start: u32) -> Vec<u32> {
-    let mut out = Vec::new();
-    let mut s = start;
-    loop {
-        out.push(s);
-        s = succ[s as usize];
-        if s == start || out.len() > graph.edge_count() {
-            return out;
-        }
-    }
-}
-
-/// Labels every edge with the id of the closed curve of `succ` through it; returns
-/// (labels, curve count). `O(E)`.
-pub(crate) fn label_curves(graph: &PatternGraph, slots: &Slots, succ: &[u32]) -> (Vec<u32>, usize) {
-    let mut label = vec![u32::MAX; graph.edge_count()];
-    let mut count = 0u32;
-    for e in 0..graph.edge_count() {
-        if label[e] != u32::MAX {
-            continue;
-        }
-        let start = slots.slot_of(EdgeEnd { edge: e as u32, end: 0 });
-        let mut s = start;
-        loop {
-            let edge = graph.rotation[s as usize].edge as usize;
-            if label[edge] != u32::MAX {
-                break;
-            }
-            label[edge] = count;
-            s = succ[s as usize];
-            if s == start {
-                break;
-            }
-        }
-        count += 1;
-    }
-    (label, count as usize)
 }
 
 /// Vertex of positive degree nearest the bounding-box minimum corner of such vertices
@@ -293,43 +287,62 @@ pub(crate) fn component_starts(graph: &PatternGraph, slots: &Slots, first: u32) 
 /// Checks the circuits (every edge once, closed, consecutive steps share their vertex), builds
 /// the [`Tour`] and measures it.
 /// `lower_bound`: the lower bound's total if the caller has it (else it is computed here).
-pub(crate) fn assemble(graph: &PatternGraph, slots: &Slots, circuits: &[Vec<u32>], lower_bound: Option<f64>) -> Result<Tour> {
-    let m = graph.edge_count();
-    let mut used = vec![false; m];
-    let mut partner = vec![u32::MAX; graph.rotation.len()];
-    let mut steps = Vec::with_capacity(m);
-    let mut vertices = Vec::with_capacity(m);
-    let mut offsets = vec![0u32];
-    let (mut total, mut max) = (0.0f64, 0.0f64);
-    let mut jump_length = 0.0;
-    let mut crossings = 0usize;
-    for (c, circuit) in circuits.iter().enumerate() {
-        if c > 0 {
-            let prev = slots.vertex(circuits[c - 1][0]);
-            jump_length += graph.positions[prev as usize].distance(graph.positions[slots.vertex(circuit[0]) as usize]);
-        }
-        for (i, &s) in circuit.iter().enumerate() {
-            let x = graph.rotation[s as usize];
-            if std::mem::replace(&mut used[x.edge as usize], true) {
-                return Err(Error::Internal(format!("tour: edge {} traversed twice", x.edge)));
-            }
-            steps.push(DirectedEdge { edge: x.edge, forward: x.end == 0 });
-            vertices.push(slots.vertex(s));
-            let arrive = slots.other(graph, s);
-            let next = circuit[(i + 1) % circuit.len()];
-            if slots.vertex(arrive) != slots.vertex(next) {
-                return Err(Error::Internal(format!("tour: step {} does not continue from vertex {}", i + 1, slots.vertex(arrive))));
-            }
-            partner[arrive as usize] = next;
-            partner[next as usize] = arrive;
-        }
-        offsets.push(steps.len() as u32);
-    }
-    if let Some(e) = used.iter().position(|&u| !u) {
-        return Err(Error::Internal(format!("tour: edge {e} never traversed")));
-    }
-    // Per vertex (in parallel, combined in vertex order): summed and largest turn, crossings.
+/// `pairing`: the transition system the circuits were read from and the turns at vertices of
+/// degree 2 and 4, if the caller has them (`2·#E` partner slots; else the pairing is rebuilt
+/// from the circuits and the turns measured).
+pub(crate) fn assemble(
+    graph: &PatternGraph,
+    slots: &Slots,
+    circuits: &[Vec<u32>],
+    lower_bound: Option<f64>,
+    pairing: Option<(&[u32], &PairTurns)>,
+) -> Result<Tour> {
     use rayon::prelude::*;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let m = graph.edge_count();
+    // The checks in parallel: as many steps as edges, every edge seen (so none twice), every
+    // step continuing from where the previous one arrived. If any fails, the sequential pass
+    // below finds and reports the first failure.
+    let total: usize = circuits.iter().map(Vec::len).sum();
+    let valid = pairing.is_some() && total == m && {
+        // Plain stores (no read-modify-write); with `total == m`, all seen means each once.
+        let seen: Vec<AtomicBool> = (0..m).into_par_iter().with_min_len(4096).map(|_| AtomicBool::new(false)).collect();
+        circuits.iter().all(|c| {
+            c.par_iter().with_min_len(4096).enumerate().all(|(i, &s)| {
+                seen[graph.rotation[s as usize].edge as usize].store(true, Ordering::Relaxed);
+                slots.vertex(slots.far(s)) == slots.vertex(c[(i + 1) % c.len()])
+            })
+        }) && seen.par_iter().with_min_len(4096).all(|x| x.load(Ordering::Relaxed))
+    };
+    let (steps, vertices, offsets, rebuilt) = match pairing {
+        Some(_) if valid => {
+            let mut steps = Vec::with_capacity(m);
+            let mut vertices = Vec::with_capacity(m);
+            let mut offsets = vec![0u32];
+            for c in circuits {
+                steps.par_extend(c.par_iter().with_min_len(4096).map(|&s| {
+                    let x = graph.rotation[s as usize];
+                    DirectedEdge { edge: x.edge, forward: x.end == 0 }
+                }));
+                vertices.par_extend(c.par_iter().with_min_len(4096).map(|&s| slots.vertex(s)));
+                offsets.push(steps.len() as u32);
+            }
+            (steps, vertices, offsets, Vec::new())
+        }
+        _ => sequential_walk(graph, slots, circuits)?,
+    };
+    let (partner, turns) = match pairing {
+        Some((p, t)) if valid => (p, Some(t)),
+        _ => (&rebuilt[..], None),
+    };
+    let mut jump_length = 0.0;
+    for c in 1..circuits.len() {
+        let prev = slots.vertex(circuits[c - 1][0]);
+        jump_length += graph.positions[prev as usize].distance(graph.positions[slots.vertex(circuits[c][0]) as usize]);
+    }
+    let (mut total, mut max) = (0.0f64, 0.0f64);
+    let mut crossings = 0usize;
+    // Per vertex (in parallel, combined in vertex order): summed and largest turn, crossings.
     let per_vertex: Vec<(f64, f64, usize)> = (0..graph.vertex_count() as u32)
         .into_par_iter()
         .with_min_len(1024)
@@ -338,12 +351,15 @@ pub(crate) fn assemble(graph: &PatternGraph, slots: &Slots, circuits: &[Vec<u32>
             let mut pairs = [(0u8, 0u8); super::MAX_DEGREE / 2];
             let mut np = 0;
             let (mut sum, mut mx) = (0.0f64, 0.0f64);
-            for s in base..base + graph.degree(v) as u32 {
+            let d = graph.degree(v);
+            let cached = turns.filter(|_| d <= 4).map(|t| &t.0[v as usize]);
+            for s in base..base + d as u32 {
                 let p = partner[s as usize];
                 if p > s {
-                    pairs[np] = ((s - base) as u8, (p - base) as u8);
+                    let (i, j) = ((s - base) as u8, (p - base) as u8);
+                    pairs[np] = (i, j);
                     np += 1;
-                    let t = slots.turn(s, p);
+                    let t = cached.map_or_else(|| slots.turn(s, p), |t| t[pair_index(i, j)]);
                     sum += t;
                     mx = mx.max(t);
                 }
@@ -381,6 +397,44 @@ pub(crate) fn assemble(graph: &PatternGraph, slots: &Slots, circuits: &[Vec<u32>
         transitions: steps.len(),
     };
     Ok(Tour { steps, vertices, circuit_offsets: offsets, metrics })
+}
+
+/// The circuits' steps, vertices, offsets and the pairing they use, checked step by step in
+/// order; the first failure is the error.
+#[allow(clippy::type_complexity)]
+fn sequential_walk(
+    graph: &PatternGraph,
+    slots: &Slots,
+    circuits: &[Vec<u32>],
+) -> Result<(Vec<DirectedEdge>, Vec<u32>, Vec<u32>, Vec<u32>)> {
+    let m = graph.edge_count();
+    let mut used = vec![false; m];
+    let mut partner = vec![u32::MAX; graph.rotation.len()];
+    let mut steps = Vec::with_capacity(m);
+    let mut vertices = Vec::with_capacity(m);
+    let mut offsets = vec![0u32];
+    for circuit in circuits {
+        for (i, &s) in circuit.iter().enumerate() {
+            let x = graph.rotation[s as usize];
+            if std::mem::replace(&mut used[x.edge as usize], true) {
+                return Err(Error::Internal(format!("tour: edge {} traversed twice", x.edge)));
+            }
+            steps.push(DirectedEdge { edge: x.edge, forward: x.end == 0 });
+            vertices.push(slots.vertex(s));
+            let arrive = slots.other(graph, s);
+            let next = circuit[(i + 1) % circuit.len()];
+            if slots.vertex(arrive) != slots.vertex(next) {
+                return Err(Error::Internal(format!("tour: step {} does not continue from vertex {}", i + 1, slots.vertex(arrive))));
+            }
+            partner[arrive as usize] = next;
+            partner[next as usize] = arrive;
+        }
+        offsets.push(steps.len() as u32);
+    }
+    if let Some(e) = used.iter().position(|&u| !u) {
+        return Err(Error::Internal(format!("tour: edge {e} never traversed")));
+    }
+    Ok((steps, vertices, offsets, partner))
 }
 
 #[cfg(test)]
