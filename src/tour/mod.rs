@@ -249,7 +249,7 @@ pub fn tour(graph: &PatternGraph, options: &TourOptions, progress: &mut Progress
         Some(s) => walk::component_starts(graph, &slots, s),
         None => (0, Vec::new()),
     };
-    let (circuits, lb, pairing): (Vec<Vec<u32>>, Option<f64>, Option<(Vec<u32>, walk::PairTurns)>) = {
+    let (circuits, lb, pairing): (Vec<Vec<u32>>, Option<f64>, Option<FinalPairing>) = {
         let mut sub = progress.sub(0.0, 0.9);
         match options.algorithm {
             TourAlgorithm::Hierholzer => (hierholzer::hierholzer(graph, &slots, &starts, false, &mut sub)?, None, None),
@@ -270,6 +270,10 @@ pub fn tour(graph: &PatternGraph, options: &TourOptions, progress: &mut Progress
     progress.report(1.0)?;
     Ok(t)
 }
+
+/// The MST algorithms' final transition system (`partner`, `2·#E` slots) and the turns at its
+/// vertices of degree 2 and 4, which [`walk::assemble`] reuses.
+type FinalPairing = (Vec<u32>, walk::PairTurns);
 
 /// The leaving slot of the first circuit, or None for a graph without edges.
 fn first_start_slot(graph: &PatternGraph, slots: &Slots, options: &TourOptions) -> Result<Option<u32>> {
