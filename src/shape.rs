@@ -313,6 +313,7 @@ pub fn closest_on_segment(a: DVec2, b: DVec2, p: DVec2) -> DVec2 {
 
 /// Exact-sign orientation of (a, b, c): > 0 counter-clockwise, < 0 clockwise, 0 collinear
 /// (Shewchuk's adaptive predicate).
+#[inline]
 pub(crate) fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
     robust::orient2d(robust::Coord { x: a.x, y: a.y }, robust::Coord { x: b.x, y: b.y }, robust::Coord { x: c.x, y: c.y })
 }

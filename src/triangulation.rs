@@ -54,7 +54,7 @@ pub use delaunay::{delaunay, Delaunay, MAX_DELAUNAY_POINTS};
 use crate::error::{check_range, Error, Result};
 use crate::mesh::{PolyMesh, NONE};
 use crate::progress::Progress;
-use crate::shape::{closest_on_segment, TargetShape, MAX_COORDINATE};
+use crate::shape::{closest_on_segment, orient, TargetShape, MAX_COORDINATE};
 use glam::DVec2;
 use rayon::prelude::*;
 use spade::handles::FixedVertexHandle;
@@ -282,11 +282,6 @@ impl SegGrid {
         let c = cy * self.nx + cx;
         &self.items[self.start[c] as usize..self.start[c + 1] as usize]
     }
-}
-
-#[inline]
-fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
-    robust::orient2d(robust::Coord { x: a.x, y: a.y }, robust::Coord { x: b.x, y: b.y }, robust::Coord { x: c.x, y: c.y })
 }
 
 #[inline]

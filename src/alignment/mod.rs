@@ -75,7 +75,7 @@ use crate::error::{check_range, Error, Result};
 use crate::field::{singularities, smooth_cross_field, CrossFieldOptions, DirectionField, PolyMeshFaces, Singularity};
 use crate::mesh::{PolyMesh, NONE};
 use crate::progress::Progress;
-use crate::shape::TargetShape;
+use crate::shape::{orient, TargetShape};
 use glam::DVec2;
 use rayon::prelude::*;
 
@@ -316,10 +316,6 @@ struct Work {
     d1: Vec<DVec2>,
     /// Per vertex: the target spacing s, mm.
     h: Vec<f64>,
-}
-
-fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
-    robust::orient2d(robust::Coord { x: a.x, y: a.y }, robust::Coord { x: b.x, y: b.y }, robust::Coord { x: c.x, y: c.y })
 }
 
 /// Quality 4√3·A / Σℓ², 0 for inverted triangles.
