@@ -84,7 +84,7 @@ pub(super) fn fleury(graph: &PatternGraph, slots: &Slots, starts: &[u32], progre
     for &start in starts {
         let mut circuit = vec![start];
         used[graph.rotation[start as usize].edge as usize] = true;
-        let mut arrive = slots.other(graph, start);
+        let mut arrive = slots.far(start);
         loop {
             done += 1;
             if done % 4096 == 0 {
@@ -117,7 +117,7 @@ pub(super) fn fleury(graph: &PatternGraph, slots: &Slots, starts: &[u32], progre
             }
             used[graph.rotation[pick as usize].edge as usize] = true;
             circuit.push(pick);
-            arrive = slots.other(graph, pick);
+            arrive = slots.far(pick);
         }
         circuits.push(circuit);
     }

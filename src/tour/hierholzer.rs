@@ -35,7 +35,7 @@ pub(super) fn hierholzer(
         let mut rev: Vec<u32> = Vec::new();
         let v0 = slots.vertex(start);
         used[graph.rotation[start as usize].edge as usize] = true;
-        let a0 = slots.other(graph, start);
+        let a0 = slots.far(start);
         stack.push((v0, u32::MAX));
         stack.push((slots.vertex(a0), a0));
         while let Some(&(v, arrive)) = stack.last() {
@@ -61,13 +61,13 @@ pub(super) fn hierholzer(
             match pick {
                 Some(s) => {
                     used[graph.rotation[s as usize].edge as usize] = true;
-                    let a = slots.other(graph, s);
+                    let a = slots.far(s);
                     stack.push((slots.vertex(a), a));
                 }
                 None => {
                     stack.pop();
                     if arrive != u32::MAX {
-                        rev.push(slots.other(graph, arrive));
+                        rev.push(slots.far(arrive));
                         done += 1;
                         if done % 4096 == 0 {
                             progress.report(done as f64 / m as f64)?;

@@ -47,10 +47,6 @@ impl Slots {
         self.end_slot[2 * x.edge as usize + x.end as usize]
     }
     /// Slot at the far end of `s`'s edge (where a walk leaving along `s` arrives).
-    pub(crate) fn other(&self, _graph: &PatternGraph, s: u32) -> u32 {
-        self.far[s as usize]
-    }
-    /// Slot at the far end of `s`'s edge.
     pub(crate) fn far(&self, s: u32) -> u32 {
         self.far[s as usize]
     }
@@ -421,7 +417,7 @@ fn sequential_walk(
             }
             steps.push(DirectedEdge { edge: x.edge, forward: x.end == 0 });
             vertices.push(slots.vertex(s));
-            let arrive = slots.other(graph, s);
+            let arrive = slots.far(s);
             let next = circuit[(i + 1) % circuit.len()];
             if slots.vertex(arrive) != slots.vertex(next) {
                 return Err(Error::Internal(format!("tour: step {} does not continue from vertex {}", i + 1, slots.vertex(arrive))));
