@@ -3,7 +3,9 @@
 //!
 //! `cargo bench --bench stages` (all sizes) or `cargo bench --bench stages -- --quick` (10k).
 //! `-- --sizes 100000,1000000` picks the sizes; `-- --no-later` skips the stages after
-//! triangulation; `-- --no-poisson` skips the Poisson-disk sampler.
+//! triangulation; `-- --no-poisson` skips the Poisson-disk sampler; `-- --repeats N` runs the
+//! stages after triangulation, and the samplers at 1M, N times each and reports the minimum
+//! (default 1: on the 2-core machine single runs of one build vary by up to 1.3×).
 //! Each timed step runs `REPEATS` times and the minimum is reported, so a busy machine skews
 //! the figures less; the triangulation runs alternate ours and spade's for the same reason.
 //!
@@ -35,6 +37,10 @@ fn main() {
     let flag = |name: &str| args.iter().any(|a| a == name);
     let later_stages = !flag("--no-later");
     let poisson = !flag("--no-poisson");
+    let repeats: usize = match args.iter().position(|a| a == "--repeats") {
+        Some(i) => args.get(i + 1).and_then(|s| s.parse().ok()).filter(|&n| n >= 1).expect("--repeats needs a count ≥ 1"),
+        None => 1,
+    };
     let sizes: Vec<usize> = match args.iter().position(|a| a == "--sizes") {
         Some(i) => args
             .get(i + 1)
@@ -45,20 +51,23 @@ fn main() {
         None if flag("--quick") => vec![10_000],
         None => vec![10_000, 100_000, 1_000_000],
     };
-    println!("decayfab stage benchmark ({} rayon threads; min of {REPEATS} runs, samplers at 1M once; ms)", rayon::current_num_threads());
+    println!(
+        "decayfab stage benchmark ({} rayon threads; min of {REPEATS} runs, samplers at 1M min of {repeats}; ms)",
+        rayon::current_num_threads()
+    );
     println!(
         "{:>9} {:>9} {:>10} {:>10} {:>11} {:>11} {:>8} {:>11} {:>11} {:>7} {:>10}",
         "points", "map", "lbg", "poisson", "triangulate", "spade bulk", "V_b", "bulk+ring", "mesh check", "ratio", "ratio+ring"
     );
     let mut later = Vec::new();
     for &n in &sizes {
-        later.push(bench_size(n, poisson, later_stages));
+        later.push(bench_size(n, poisson, later_stages, repeats));
     }
     if !later_stages {
         return;
     }
     println!();
-    println!("later stages on the same meshes (one run each; ms)");
+    println!("later stages on the same meshes (min of {repeats} runs each; ms)");
     println!("{:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12}", "points", "align", "quads", "medial", "tour", "toolpath", "2..8 total");
     for row in later {
         println!(
@@ -87,7 +96,7 @@ struct LaterStages {
     toolpath_ms: f64,
 }
 
-fn bench_size(n: usize, poisson: bool, later_stages: bool) -> LaterStages {
+fn bench_size(n: usize, poisson: bool, later_stages: bool, repeats: usize) -> LaterStages {
     // A 1000 mm square with a graded point source, so the samplers see a real density range.
     let shape = TargetShape::square(1000.0).unwrap();
     let source = PointSource::new(DVec2::splat(500.0), RadialProfile::new(700.0).with_falloff(Falloff::Smoothstep)).unwrap();
@@ -100,8 +109,8 @@ fn bench_size(n: usize, poisson: bool, later_stages: bool) -> LaterStages {
     });
 
     let options = DitherOptions::default().mesh(MeshKind::Quad).count(CountMode::Count(n)).seed(3);
-    // The samplers take seconds at 1M points: one run each there.
-    let sampler_repeats = if n >= 1_000_000 { 1 } else { REPEATS };
+    // The samplers take seconds at 1M points: `repeats` runs each there.
+    let sampler_repeats = if n >= 1_000_000 { repeats } else { REPEATS };
     let mut stipple = None;
     let lbg_ms = min_ms_of(sampler_repeats, || stipple = Some(dither(&shape, &material, &options, &mut Progress::none()).unwrap()));
     let stipple = stipple.unwrap();
@@ -170,22 +179,26 @@ fn bench_size(n: usize, poisson: bool, later_stages: bool) -> LaterStages {
     let mesh_field = Rotated::new(&field, 45.0).unwrap();
     // The pipeline's own stage options (lattice alignment, quads of η ≥ 0.6).
     let pipeline = PipelineOptions::default();
-    let t = Instant::now();
-    let aligned = align(&tri.mesh, &shape, &mesh_field, &spacing, pipeline.align.as_ref().unwrap(), &mut Progress::none()).unwrap();
-    let align_ms = ms(t);
-    let t = Instant::now();
-    let quads = quadrangulate(&aligned.mesh, &mesh_field, &pipeline.quad, &mut Progress::none()).unwrap();
-    let quad_ms = ms(t);
-    let t = Instant::now();
-    let graph = medial_graph(&quads.mesh).unwrap().graph;
-    let graph_ms = ms(t);
-    let t = Instant::now();
-    let walk = tour(&graph, &TourOptions::default(), &mut Progress::none()).unwrap();
-    let tour_ms = ms(t);
-    let t = Instant::now();
-    toolpath(&graph, &walk, &shape, &ToolpathOptions::default(), &mut Progress::none()).unwrap();
-    let toolpath_ms = ms(t);
-    LaterStages { points: stipple.achieved_count, lbg_ms, triangulate_ms: ours_best, align_ms, quad_ms, graph_ms, tour_ms, toolpath_ms }
+    let mut best = LaterStages { points: stipple.achieved_count, lbg_ms, triangulate_ms: ours_best, ..LaterStages::default() };
+    for run in 0..repeats {
+        let keep = |best: &mut f64, t: Instant| *best = if run == 0 { ms(t) } else { best.min(ms(t)) };
+        let t = Instant::now();
+        let aligned = align(&tri.mesh, &shape, &mesh_field, &spacing, pipeline.align.as_ref().unwrap(), &mut Progress::none()).unwrap();
+        keep(&mut best.align_ms, t);
+        let t = Instant::now();
+        let quads = quadrangulate(&aligned.mesh, &mesh_field, &pipeline.quad, &mut Progress::none()).unwrap();
+        keep(&mut best.quad_ms, t);
+        let t = Instant::now();
+        let graph = medial_graph(&quads.mesh).unwrap().graph;
+        keep(&mut best.graph_ms, t);
+        let t = Instant::now();
+        let walk = tour(&graph, &TourOptions::default(), &mut Progress::none()).unwrap();
+        keep(&mut best.tour_ms, t);
+        let t = Instant::now();
+        toolpath(&graph, &walk, &shape, &ToolpathOptions::default(), &mut Progress::none()).unwrap();
+        keep(&mut best.toolpath_ms, t);
+    }
+    best
 }
 
 fn min_ms(f: impl FnMut()) -> f64 {
