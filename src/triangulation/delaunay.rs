@@ -8,12 +8,16 @@
 //! spade's construction order, not by CGAL's symbolic perturbation: on such input the triangle
 //! sets may differ while both are Delaunay; on generic input they are identical.
 
+use super::Vx;
 use crate::error::{Error, Result};
 use crate::mesh::PolyMesh;
+use crate::mesh::NONE;
 use crate::progress::Progress;
 use crate::shape::MAX_COORDINATE;
 use glam::DVec2;
-use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation as _};
+use rayon::prelude::*;
+use spade::handles::{FixedFaceHandle, InnerTag};
+use spade::{DelaunayTriangulation, Point2, Triangulation as _};
 
 /// Most points [`delaunay`] accepts.
 pub const MAX_DELAUNAY_POINTS: usize = super::MAX_POINTS;
@@ -28,24 +32,17 @@ pub struct Delaunay {
     pub input_vertex: Vec<u32>,
 }
 
-struct Site {
-    position: Point2<f64>,
-    vertex: u32,
-}
-
-impl HasPosition for Site {
-    type Scalar = f64;
-    fn position(&self) -> Point2<f64> {
-        self.position
-    }
-}
-
 /// Delaunay triangulation of `points` (mm, `#N`, finite, `|x|, |y| ≤ MAX_COORDINATE`).
 ///
 /// Output: a [`Delaunay`] whose mesh covers the convex hull. Errors: `NonFinite` or `OutOfRange`
 /// naming `points[i]`, `OutOfRange` for more than [`MAX_DELAUNAY_POINTS`], `InvalidArgument`
 /// when fewer than 3 distinct points or all collinear (no triangle exists). Progress is
 /// reported at the start and end only (the bulk load is one step).
+///
+/// The mesh is the one [`PolyMesh::from_faces`] would build from spade's triangles in spade's
+/// face order, built in one pass from spade's adjacency without `from_faces`' checks: spade's
+/// triangulation is a manifold by construction and its triangles are counter-clockwise by the
+/// same exact orientation predicate the mesh's invariant uses (debug builds validate the mesh).
 pub fn delaunay(points: &[DVec2], progress: &mut Progress) -> Result<Delaunay> {
     if points.len() > MAX_DELAUNAY_POINTS {
         return Err(Error::out_of_range("points.len()", points.len() as f64, 3.0, MAX_DELAUNAY_POINTS as f64));
@@ -62,12 +59,13 @@ pub fn delaunay(points: &[DVec2], progress: &mut Progress) -> Result<Delaunay> {
     // Merge exact duplicates (−0 and 0 are the same point) keeping the first occurrence.
     let key = |p: DVec2| ((p.x + 0.0).to_bits(), (p.y + 0.0).to_bits());
     let mut order: Vec<u32> = (0..points.len() as u32).collect();
-    order.sort_unstable_by_key(|&i| (key(points[i as usize]), i));
+    order.par_sort_unstable_by_key(|&i| (key(points[i as usize]), i));
     let mut first = vec![0u32; points.len()];
     for w in 0..order.len() {
         let i = order[w] as usize;
         first[i] = if w > 0 && key(points[order[w - 1] as usize]) == key(points[i]) { first[order[w - 1] as usize] } else { i as u32 };
     }
+    drop(order);
     let mut input_vertex = vec![0u32; points.len()];
     let mut positions = Vec::with_capacity(points.len());
     for i in 0..points.len() {
@@ -78,14 +76,29 @@ pub fn delaunay(points: &[DVec2], progress: &mut Progress) -> Result<Delaunay> {
             input_vertex[first[i] as usize]
         };
     }
-    let sites: Vec<Site> = positions.iter().enumerate().map(|(k, p)| Site { position: Point2::new(p.x, p.y), vertex: k as u32 }).collect();
-    let dt: DelaunayTriangulation<Site> =
+    // `+ 0.0` turns −0 into +0 (the same point to spade), as the presort requires.
+    let mut sites: Vec<Vx> =
+        positions.par_iter().enumerate().map(|(k, p)| Vx { p: Point2::new(p.x + 0.0, p.y + 0.0), id: k as u32 }).collect();
+    // In the order spade's bulk load sorts into, in parallel (its own sort then finds it done).
+    super::presort_for_bulk_load(&mut sites);
+    let dt: DelaunayTriangulation<Vx> =
         DelaunayTriangulation::bulk_load(sites).map_err(|e| Error::invalid("points", format!("spade rejected the points: {e:?}")))?;
-    let triangles: Vec<Vec<u32>> = dt.inner_faces().map(|f| f.vertices().iter().map(|v| v.data().vertex).collect()).collect();
-    if triangles.is_empty() {
+    // Inner face k of spade (index k + 1; 0 is the outer face) is triangle k; side j runs from
+    // vertex j to j + 1, as in spade's `vertices()`.
+    let faces: Vec<FixedFaceHandle<InnerTag>> = dt.fixed_inner_faces().collect();
+    if faces.is_empty() {
         return Err(Error::invalid("points", format!("no triangle: {} distinct points, fewer than 3 or all collinear", positions.len())));
     }
-    let mesh = PolyMesh::from_polygons(positions, &triangles)?;
+    let (tris, adj): (Vec<[u32; 3]>, Vec<[u32; 3]>) = faces
+        .par_iter()
+        .with_min_len(4096)
+        .map(|&f| {
+            let es = dt.face(f).adjacent_edges();
+            (es.map(|e| e.from().data().id), es.map(|e| e.rev().face().as_inner().map_or(NONE, |g| g.fix().index() as u32 - 1)))
+        })
+        .unzip();
+    drop(dt);
+    let mesh = PolyMesh::from_triangles_unchecked(positions, &tris, &adj);
     progress.report(1.0)?;
     Ok(Delaunay { mesh, input_vertex })
 }
