@@ -10,8 +10,7 @@
 
 use super::Vx;
 use crate::error::{Error, Result};
-use crate::mesh::PolyMesh;
-use crate::mesh::NONE;
+use crate::mesh::{PolyMesh, NONE};
 use crate::progress::Progress;
 use crate::shape::MAX_COORDINATE;
 use glam::DVec2;
@@ -83,18 +82,27 @@ pub fn delaunay(points: &[DVec2], progress: &mut Progress) -> Result<Delaunay> {
     super::presort_for_bulk_load(&mut sites);
     let dt: DelaunayTriangulation<Vx> =
         DelaunayTriangulation::bulk_load(sites).map_err(|e| Error::invalid("points", format!("spade rejected the points: {e:?}")))?;
-    // Inner face k of spade (index k + 1; 0 is the outer face) is triangle k; side j runs from
-    // vertex j to j + 1, as in spade's `vertices()`.
+    // Triangle k is spade's k-th inner face; side j runs from vertex j to j + 1, as in spade's
+    // `vertices()`. A bulk load deletes no face, so inner face k has index k + 1 (0 is the outer
+    // face); the rank table is only a guard should that change.
     let faces: Vec<FixedFaceHandle<InnerTag>> = dt.fixed_inner_faces().collect();
     if faces.is_empty() {
         return Err(Error::invalid("points", format!("no triangle: {} distinct points, fewer than 3 or all collinear", positions.len())));
     }
+    let rank: Option<Vec<u32>> = (!faces.par_iter().enumerate().all(|(k, f)| f.index() == k + 1)).then(|| {
+        let mut rank = vec![NONE; dt.num_all_faces()];
+        for (k, f) in faces.iter().enumerate() {
+            rank[f.index()] = k as u32;
+        }
+        rank
+    });
+    let triangle_of = |index: usize| rank.as_ref().map_or(index as u32 - 1, |r| r[index]);
     let (tris, adj): (Vec<[u32; 3]>, Vec<[u32; 3]>) = faces
         .par_iter()
         .with_min_len(4096)
         .map(|&f| {
             let es = dt.face(f).adjacent_edges();
-            (es.map(|e| e.from().data().id), es.map(|e| e.rev().face().as_inner().map_or(NONE, |g| g.fix().index() as u32 - 1)))
+            (es.map(|e| e.from().data().id), es.map(|e| e.rev().face().as_inner().map_or(NONE, |g| triangle_of(g.fix().index()))))
         })
         .unzip();
     drop(dt);
