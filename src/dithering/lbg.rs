@@ -22,7 +22,9 @@
 //! heaviest or removing the lightest cells while the others move to their centroids, followed by
 //! a move-only (Lloyd) relaxation with the weight n; from 10⁵ points on that last round only
 //! relaxes the sites near the adjustment's removals and splits (the others were just moved to
-//! their centroids), a fraction of a full pass. Every moved, split or new point is checked
+//! their centroids), a fraction of a full pass (on the stage benchmark's map at 10⁶ points the
+//! last growth round overshoots to 1.05·10⁶, and the 50,000 removals leave 44 % of the sites
+//! to relax). Every moved, split or new point is checked
 //! against the shape and the boundary clearance and pushed back inside when needed (a point that
 //! cannot be placed keeps its previous valid position).
 
@@ -231,9 +233,10 @@ pub(crate) fn run(dom: &Domain, o: &DitherOptions, requested: usize, progress: &
         if std::mem::take(&mut carried) {
             // `cells` are the converged round's.
         } else if r > 0 && sites.len() >= LARGE_SITES {
-            // Move-only round at 10⁵+ sites: the adjustment's removals and splits are a few
-            // scattered cells, and every other site was just moved to its centroid, so only the
-            // sites near them are relaxed again (a full pass at 10⁶ sites for ~2 % of the cells).
+            // Move-only round at 10⁵+ sites: the adjustment's removals and splits are scattered
+            // cells, and every other site was just moved to its centroid, so only the sites near
+            // them are relaxed again (on the stage benchmark at 10⁶: 441,000 of the 10⁶ sites,
+            // around 50,000 removals; a full pass would take every site).
             let active = near(dom, &sites, &touched);
             iterations += 1;
             cell_moments_into(dom, &sites, Some(&active), &weight, power, &mut grid, &mut cells);
