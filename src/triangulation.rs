@@ -565,6 +565,15 @@ pub fn triangulate(
     })
 }
 
+/// `positions` as spade vertices tagged with their index (−0 turned into +0, the same point to
+/// spade), in the order spade's bulk load sorts into ([`presort_for_bulk_load`]).
+pub(crate) fn presorted_vertices(positions: &[DVec2]) -> Vec<Vx> {
+    let mut verts: Vec<Vx> =
+        positions.par_iter().enumerate().map(|(i, p)| Vx { p: Point2::new(p.x + 0.0, p.y + 0.0), id: i as u32 }).collect();
+    presort_for_bulk_load(&mut verts);
+    verts
+}
+
 /// Sorts `verts` the way spade's bulk load will (descending distance from the mean of the
 /// positions in this order, ties by x then y). Only a speed-up: spade sorts again (sequentially,
 /// with a costly comparison, and in O(n) when the order is already right), so the triangulation

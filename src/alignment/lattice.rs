@@ -14,7 +14,7 @@ use crate::triangulation::Vx;
 use glam::DVec2;
 use rayon::prelude::*;
 use spade::handles::{FixedFaceHandle, FixedVertexHandle, InnerTag};
-use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation as _};
+use spade::{ConstrainedDelaunayTriangulation, Triangulation as _};
 
 /// Nodes closer than this many pitches are the same node (distinct nodes are one pitch apart).
 pub(super) const SAME_NODE: f64 = 0.5;
@@ -386,11 +386,9 @@ type TrisAdj = (Vec<[u32; 3]>, Vec<[u32; 3]>);
 /// boundary). Canonical order: each triangle starts at its least vertex, sorted. `alongside`
 /// runs on another thread during spade's (single-threaded) bulk load.
 fn constrained_delaunay<F: FnOnce() + Send>(pos: &[DVec2], loops: &[Vec<u32>], alongside: F) -> Result<TrisAdj> {
-    // `+ 0.0` turns −0 into +0 (the same point to spade), as the presort requires.
-    let mut verts: Vec<Vx> = pos.par_iter().enumerate().map(|(i, p)| Vx { p: Point2::new(p.x + 0.0, p.y + 0.0), id: i as u32 }).collect();
-    // Put in the order spade's bulk load sorts into, in parallel (its own sort then finds it
-    // done; the triangulation does not change).
-    crate::triangulation::presort_for_bulk_load(&mut verts);
+    // In the order spade's bulk load sorts into, in parallel (its own sort then finds it done;
+    // the triangulation does not change).
+    let verts = crate::triangulation::presorted_vertices(pos);
     let (cdt, ()) = rayon::join(|| ConstrainedDelaunayTriangulation::<Vx>::bulk_load(verts), alongside);
     let mut cdt = cdt.map_err(|e| Error::Internal(format!("lattice remesh: spade rejected the nodes: {e:?}")))?;
     if cdt.num_vertices() != pos.len() {

@@ -16,7 +16,7 @@ use crate::shape::MAX_COORDINATE;
 use glam::DVec2;
 use rayon::prelude::*;
 use spade::handles::{FixedFaceHandle, InnerTag};
-use spade::{DelaunayTriangulation, Point2, Triangulation as _};
+use spade::{DelaunayTriangulation, Triangulation as _};
 
 /// Most points [`delaunay`] accepts.
 pub const MAX_DELAUNAY_POINTS: usize = super::MAX_POINTS;
@@ -75,11 +75,8 @@ pub fn delaunay(points: &[DVec2], progress: &mut Progress) -> Result<Delaunay> {
             input_vertex[first[i] as usize]
         };
     }
-    // `+ 0.0` turns −0 into +0 (the same point to spade), as the presort requires.
-    let mut sites: Vec<Vx> =
-        positions.par_iter().enumerate().map(|(k, p)| Vx { p: Point2::new(p.x + 0.0, p.y + 0.0), id: k as u32 }).collect();
     // In the order spade's bulk load sorts into, in parallel (its own sort then finds it done).
-    super::presort_for_bulk_load(&mut sites);
+    let sites = super::presorted_vertices(&positions);
     let dt: DelaunayTriangulation<Vx> =
         DelaunayTriangulation::bulk_load(sites).map_err(|e| Error::invalid("points", format!("spade rejected the points: {e:?}")))?;
     // Triangle k is spade's k-th inner face; side j runs from vertex j to j + 1, as in spade's
