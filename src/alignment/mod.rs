@@ -382,29 +382,22 @@ impl Work {
     fn from_mesh(mesh: &PolyMesh) -> Result<Work> {
         let nf = mesh.num_faces();
         // Per face in parallel (kept in face order); the first non-triangle is the error.
-        let sides: Vec<Option<[u32; 3]>> = (0..nf as u32)
+        let rows: Vec<Option<([u32; 3], [u32; 3])>> = (0..nf as u32)
             .into_par_iter()
             .with_min_len(4096)
             .map(|f| {
                 let h0 = mesh.face_half_edge(f);
                 let hs = [h0, mesh.next(h0), mesh.next(mesh.next(h0))];
-                (mesh.next(hs[2]) == h0).then_some(hs)
+                (mesh.next(hs[2]) == h0).then(|| (hs.map(|h| mesh.origin(h)), hs.map(|h| mesh.face(h ^ 1).unwrap_or(NONE))))
             })
             .collect();
-        if let Some(f) = sides.iter().position(Option::is_none) {
+        if let Some(f) = rows.iter().position(Option::is_none) {
             return Err(Error::invalid(
                 "mesh",
                 format!("face {f} has {} vertices; align needs a triangle mesh", mesh.face_degree(f as u32)),
             ));
         }
-        let (tris, adj) = sides
-            .into_par_iter()
-            .with_min_len(4096)
-            .map(|hs| {
-                let hs = hs.unwrap_or_default();
-                (hs.map(|h| mesh.origin(h)), hs.map(|h| mesh.face(h ^ 1).unwrap_or(NONE)))
-            })
-            .unzip();
+        let (tris, adj) = rows.into_par_iter().with_min_len(4096).flatten().unzip();
         Ok(Work { pos: mesh.positions().to_vec(), tris, adj, z: Vec::new(), d1: Vec::new(), h: Vec::new() })
     }
 
