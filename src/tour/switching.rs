@@ -251,15 +251,12 @@ pub(super) fn merge_curves(
                     // Cost of a pairing of two pairs: cached per 4-valent vertex (the pairs are
                     // then all of its slots), else measured.
                     let cost = |x: u32, y: u32, z: u32, w: u32| -> f64 {
-                        if hi - lo == 4 && !turns4.is_empty() {
-                            let (x, y) = ((x - lo).min(y - lo), (x - lo).max(y - lo));
-                            let k = match (x, y) {
-                                (0, 2) | (1, 3) => 0,
-                                (0, 1) | (2, 3) => 1,
-                                _ => 2,
+                        if hi - lo == 4 {
+                            let turn = |x: u32, y: u32| {
+                                let (i, j) = ((x - lo).min(y - lo), (x - lo).max(y - lo));
+                                turns4[v as usize][pair_index(i as u8, j as u8)]
                             };
-                            let _ = (z, w);
-                            pairing_cost(&turns4[v as usize], k)
+                            turn(x, y) + turn(z, w)
                         } else {
                             slots.turn(x, y) + slots.turn(z, w)
                         }
