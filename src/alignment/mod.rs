@@ -397,7 +397,9 @@ impl Work {
                 format!("face {f} has {} vertices; align needs a triangle mesh", mesh.face_degree(f as u32)),
             ));
         }
-        let (tris, adj) = rows.into_par_iter().with_min_len(4096).flatten().unzip();
+        // Every row is `Some` now; unwrapping keeps the iterator indexed, so `unzip` writes
+        // straight into two presized vectors (`flatten` would collect through linked chunks).
+        let (tris, adj) = rows.into_par_iter().with_min_len(4096).map(Option::unwrap).unzip();
         Ok(Work { pos: mesh.positions().to_vec(), tris, adj, z: Vec::new(), d1: Vec::new(), h: Vec::new() })
     }
 
@@ -923,10 +925,13 @@ pub fn align(
     if w.tris.is_empty() {
         return Err(Error::invalid("mesh", "has no faces"));
     }
+    let bad_spacing = |s: f64| !(s > 0.0) || !s.is_finite();
+    let spacing_error =
+        |s: f64, p: DVec2| Error::invalid("target_spacing", format!("must be finite and > 0, got {s} at ({}, {})", p.x, p.y));
     let check_spacing = |p: DVec2| -> Result<f64> {
         let s = target_spacing(p);
-        if !(s > 0.0) || !s.is_finite() {
-            return Err(Error::invalid("target_spacing", format!("must be finite and > 0, got {s} at ({}, {})", p.x, p.y)));
+        if bad_spacing(s) {
+            return Err(spacing_error(s, p));
         }
         Ok(s)
     };
@@ -950,7 +955,11 @@ pub fn align(
     drop(faces);
     let mut kind = classify(mesh, shape);
     let fixed_vertices = kind.iter().filter(|k| matches!(k, Kind::Fixed)).count();
-    w.h = w.pos.iter().map(|&p| check_spacing(p)).collect::<Result<_>>()?;
+    // Collected at its exact size first (collecting `Result`s grows the vector step by step).
+    w.h = w.pos.iter().map(|&p| target_spacing(p)).collect();
+    if let Some(i) = w.h.iter().position(|&s| bad_spacing(s)) {
+        return Err(spacing_error(w.h[i], w.pos[i]));
+    }
     w.set_field(&angles);
     let bins = options.histogram_bins;
     // With the remeshing, the input's statistics are taken during its bulk load, which is
