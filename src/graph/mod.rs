@@ -211,6 +211,11 @@ impl PatternGraph {
                     return Some(format!("vertex {v} lists a foreign end {x:?}"));
                 }
             }
+            // Every end is listed at its own vertex only, so a repeat can only be within one
+            // vertex's list; with 2·#E entries and no repeat, every end is listed.
+            if let Some(x) = repeated_end(ends) {
+                return Some(format!("end {x:?} listed twice"));
+            }
             // CCW: the angular steps between consecutive ends add up to one full turn, i.e.
             // going round the ends once, the angle (in [0, 2π)) drops exactly once (none if
             // all ends point the same way). Compared exactly, without atan2.
@@ -224,22 +229,22 @@ impl PatternGraph {
             }
             None
         });
-        if let Some(m) = bad {
-            return Err(Error::invalid("graph", m));
+        match bad {
+            Some(m) => Err(Error::invalid("graph", m)),
+            None => Ok(()),
         }
-        let mut seen = vec![0u8; self.edges.len()];
-        for x in &self.rotation {
-            let bit = 1u8 << x.end;
-            if seen[x.edge as usize] & bit != 0 {
-                return Err(Error::invalid("graph", format!("end {x:?} listed twice")));
-            }
-            seen[x.edge as usize] |= bit;
-        }
-        if seen.iter().any(|&s| s != 3) {
-            return Err(Error::invalid("graph", "an edge end is missing from the rotation"));
-        }
-        Ok(())
     }
+}
+
+/// An end that appears twice in `ends` (the later copy), if any.
+fn repeated_end(ends: &[EdgeEnd]) -> Option<EdgeEnd> {
+    // Pairwise for the degrees patterns have; sorted beyond.
+    if ends.len() <= 16 {
+        return (1..ends.len()).find_map(|i| ends[..i].contains(&ends[i]).then_some(ends[i]));
+    }
+    let mut sorted = ends.to_vec();
+    sorted.sort_unstable();
+    sorted.windows(2).find_map(|w| (w[0] == w[1]).then_some(w[1]))
 }
 
 /// True when the direction from `at` to `a` has a smaller angle in [0, 2π) than the direction
@@ -295,6 +300,28 @@ mod tests {
         let mut g = wheel();
         g.rotation.swap(0, 1);
         assert!(g.validate().is_err());
+    }
+
+    /// An end listed twice is an error, at any degree (pairwise below 17 ends, sorted above).
+    #[test]
+    fn repeated_ends_are_errors() {
+        let mut g = wheel();
+        let base = g.rotation_offsets[0] as usize;
+        g.rotation[base + 2] = g.rotation[base];
+        let e = g.validate().unwrap_err().to_string();
+        assert!(e.contains("listed twice"), "{e}");
+        let star = |n: usize| {
+            let mut p = vec![DVec2::ZERO];
+            p.extend((0..n).map(|k| DVec2::from_angle(k as f64 * std::f64::consts::TAU / n as f64)));
+            PatternGraph::from_edges(p, (1..=n as u32).map(|k| [0, k]).collect()).unwrap()
+        };
+        let mut big = star(20);
+        big.validate().unwrap();
+        let base = big.rotation_offsets[0] as usize;
+        big.rotation[base + 19] = big.rotation[base + 3];
+        let e = big.validate().unwrap_err().to_string();
+        assert!(e.contains("listed twice"), "{e}");
+        assert_eq!(repeated_end(&star(20).rotation[base..base + 20]), None);
     }
 
     /// The CCW check holds for every cyclic shift of a valid rotation (the start may sit on
