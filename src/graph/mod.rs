@@ -183,8 +183,9 @@ impl PatternGraph {
         (0..self.vertex_count() as u32).all(|v| self.degree(v) % 2 == 0) && self.component_count() <= 1
     }
 
-    /// Checks the invariants: CSR shape, every edge end listed exactly once at its vertex,
-    /// counter-clockwise order (angles non-decreasing from some start), finite positions.
+    /// Checks the invariants: CSR shape, finite positions (`NonFinite` naming
+    /// `graph.positions[i]`), edges between existing vertices, every edge end listed exactly once
+    /// at its vertex, counter-clockwise order (angles non-decreasing from some start).
     /// A violation is `InvalidArgument` on `graph` (graphs can be built by hand from the public fields).
     pub fn validate(&self) -> Result<()> {
         let n = self.vertex_count();
@@ -202,8 +203,17 @@ impl PatternGraph {
                 return Err(Error::invalid("graph", format!("offsets decrease at vertex {v}")));
             }
         }
-        // Per vertex, in parallel (the first bad vertex in index order is reported).
         use rayon::prelude::*;
+        if let Some(i) = self.positions.par_iter().position_first(|p| !p.is_finite()) {
+            let p = self.positions[i];
+            return Err(Error::NonFinite { argument: format!("graph.positions[{i}]"), value: if p.x.is_finite() { p.y } else { p.x } });
+        }
+        // Before the rotation check below looks up the far end of every edge.
+        if let Some(e) = self.edges.par_iter().position_first(|&[a, b]| a as usize >= n || b as usize >= n) {
+            let [a, b] = self.edges[e];
+            return Err(Error::invalid("graph", format!("edge {e} joins vertices ({a}, {b}), out of range for {n} vertices")));
+        }
+        // Per vertex, in parallel (the first bad vertex in index order is reported).
         let bad = (0..n as u32).into_par_iter().with_min_len(1024).find_map_first(|v| {
             let ends = self.ends(v);
             for x in ends {
@@ -300,6 +310,22 @@ mod tests {
         let mut g = wheel();
         g.rotation.swap(0, 1);
         assert!(g.validate().is_err());
+    }
+
+    /// Hand-built graphs (the fields are public) with a non-finite position or an edge to a
+    /// vertex that does not exist are errors, not panics.
+    #[test]
+    fn non_finite_positions_and_foreign_vertices_are_errors() {
+        let mut g = wheel();
+        g.positions[3].y = f64::NAN;
+        match g.validate() {
+            Err(Error::NonFinite { argument, .. }) => assert_eq!(argument, "graph.positions[3]"),
+            other => panic!("{other:?}"),
+        }
+        let mut g = wheel();
+        g.edges[5][1] = 99;
+        let e = g.validate().unwrap_err().to_string();
+        assert!(e.contains("edge 5") && e.contains("99"), "{e}");
     }
 
     /// An end listed twice is an error, at any degree (pairwise below 17 ends, sorted above).
