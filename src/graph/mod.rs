@@ -184,7 +184,8 @@ impl PatternGraph {
     }
 
     /// Checks the invariants: CSR shape, finite positions (`NonFinite` naming
-    /// `graph.positions[i]`), edges between existing vertices, every edge end listed exactly once
+    /// `graph.positions[i]`), edges between existing vertices at distinct positions (no loops,
+    /// no zero length), every edge end listed exactly once
     /// at its vertex, counter-clockwise order (angles non-decreasing from some start).
     /// A violation is `InvalidArgument` on `graph` (graphs can be built by hand from the public fields).
     pub fn validate(&self) -> Result<()> {
@@ -208,10 +209,19 @@ impl PatternGraph {
             let p = self.positions[i];
             return Err(Error::NonFinite { argument: format!("graph.positions[{i}]"), value: if p.x.is_finite() { p.y } else { p.x } });
         }
-        // Before the rotation check below looks up the far end of every edge.
-        if let Some(e) = self.edges.par_iter().position_first(|&[a, b]| a as usize >= n || b as usize >= n) {
+        // Before the rotation check below looks up the far end of every edge. A loop or an
+        // edge of zero length has no direction (the tours' turns would be NaN).
+        let bad_edge = |&[a, b]: &[u32; 2]| a as usize >= n || b as usize >= n || self.positions[a as usize] == self.positions[b as usize];
+        if let Some(e) = self.edges.par_iter().position_first(bad_edge) {
             let [a, b] = self.edges[e];
-            return Err(Error::invalid("graph", format!("edge {e} joins vertices ({a}, {b}), out of range for {n} vertices")));
+            return Err(Error::invalid(
+                "graph",
+                if a as usize >= n || b as usize >= n {
+                    format!("edge {e} joins vertices ({a}, {b}), out of range for {n} vertices")
+                } else {
+                    format!("edge {e} joins vertices ({a}, {b}) at the same position (a loop or an edge of zero length)")
+                },
+            ));
         }
         // Per vertex, in parallel (the first bad vertex in index order is reported).
         let bad = (0..n as u32).into_par_iter().with_min_len(1024).find_map_first(|v| {
@@ -326,6 +336,15 @@ mod tests {
         g.edges[5][1] = 99;
         let e = g.validate().unwrap_err().to_string();
         assert!(e.contains("edge 5") && e.contains("99"), "{e}");
+        // A loop at the centre, and an edge whose ends were moved onto each other.
+        let mut g = wheel();
+        g.edges[0] = [0, 0];
+        let e = g.validate().unwrap_err().to_string();
+        assert!(e.contains("edge 0") && e.contains("same position"), "{e}");
+        let mut g = wheel();
+        g.positions[1] = g.positions[2];
+        let e = g.validate().unwrap_err().to_string();
+        assert!(e.contains("same position"), "{e}");
     }
 
     /// An end listed twice is an error, at any degree (pairwise below 17 ends, sorted above).
