@@ -175,6 +175,9 @@ impl PolyMesh {
             if e < s {
                 return Err(bad(format!("offsets decrease at face {f}")));
             }
+            if e > nc {
+                return Err(bad(format!("offset {e} of face {f} is past the end of indices ({nc})")));
+            }
             if e - s < 3 {
                 return Err(bad(format!("face {f} has {} vertices; at least 3 needed", e - s)));
             }
@@ -1025,7 +1028,7 @@ impl PolyMesh {
             hist[d] += 1;
         }
         for f in 0..nf {
-            if face_loops[f] != 1 || self.he_face[self.face_he[f] as usize] != f as u32 {
+            if face_loops[f] != 1 || self.face_he[f] as usize >= nh || self.he_face[self.face_he[f] as usize] != f as u32 {
                 return fail(format!("face {f} is not exactly one loop through its half-edge"));
             }
             if !(self.face_orientation(f as u32) > 0.0) {
@@ -1373,6 +1376,9 @@ mod tests {
         assert!(PolyMesh::from_faces(p(), &fl).is_err());
         let fl = FaceList { offsets: vec![], indices: vec![] };
         assert!(PolyMesh::from_faces(p(), &fl).is_err());
+        // An offset past the end before the last (which is the length): an error, not a panic.
+        let fl = FaceList { offsets: vec![0, 10, 3], indices: vec![0, 1, 2] };
+        assert!(PolyMesh::from_faces(p(), &fl).unwrap_err().to_string().contains("past the end"));
         // degenerate (collinear) triangle
         let c = vec![v(0., 0.), v(1., 0.), v(2., 0.)];
         assert!(err(c, &[vec![0, 1, 2]]).contains("degenerate"));
