@@ -35,13 +35,20 @@ pub struct Fidelity {
 /// each of `cell_sizes_mm` over the shape's bounding box, anchored at its min corner.
 ///
 /// A cell size that leaves no cell fully inside the shape gives `cells == 0` and NaN metrics.
-/// Errors: non-positive or non-finite cell size; more than [`MAX_FIDELITY_CELLS`] cells.
+/// Errors: non-positive or non-finite cell size; more than [`MAX_FIDELITY_CELLS`] cells; a
+/// non-finite point (`NonFinite` naming `segments[i][j]`) or target value (naming `target`).
 pub fn fidelity(
     shape: &TargetShape,
     segments: &[Vec<DVec2>],
     target: &dyn Fn(DVec2) -> f64,
     cell_sizes_mm: &[f64],
 ) -> Result<Vec<Fidelity>> {
+    for (i, poly) in segments.iter().enumerate() {
+        if let Some(j) = poly.iter().position(|p| !p.is_finite()) {
+            let p = poly[j];
+            return Err(Error::NonFinite { argument: format!("segments[{i}][{j}]"), value: if p.x.is_finite() { p.y } else { p.x } });
+        }
+    }
     cell_sizes_mm.iter().map(|&c| fidelity_at(shape, segments, target, c)).collect()
 }
 
@@ -76,7 +83,11 @@ fn fidelity_at(shape: &TargetShape, segments: &[Vec<DVec2>], target: &dyn Fn(DVe
                         inside = false;
                         break 'cell;
                     }
-                    sum += target(p);
+                    let t = target(p);
+                    if !t.is_finite() {
+                        return Err(Error::NonFinite { argument: format!("target at ({}, {})", p.x, p.y), value: t });
+                    }
+                    sum += t;
                 }
             }
             if inside {
@@ -112,7 +123,9 @@ fn fidelity_at(shape: &TargetShape, segments: &[Vec<DVec2>], target: &dyn Fn(DVe
 }
 
 /// Adds the length of segment a–b (coordinates relative to the grid origin) to each cell it
-/// crosses, by splitting it at every grid line it crosses.
+/// crosses, by splitting it at every grid line of the `nx` × `ny` grid it crosses (lines
+/// outside the grid are skipped: the pieces beyond them fall in no cell, and a segment far
+/// longer than the grid would otherwise be split at every one of its lines).
 fn accumulate_segment(a: DVec2, b: DVec2, cell: f64, nx: usize, ny: usize, length: &mut [f64]) {
     let d = b - a;
     let len = d.length();
@@ -120,9 +133,9 @@ fn accumulate_segment(a: DVec2, b: DVec2, cell: f64, nx: usize, ny: usize, lengt
         return;
     }
     let mut ts = vec![0.0, 1.0];
-    for (lo, hi, delta) in [(a.x, b.x, d.x), (a.y, b.y, d.y)] {
+    for (lo, hi, delta, lines) in [(a.x, b.x, d.x, nx), (a.y, b.y, d.y, ny)] {
         if delta != 0.0 {
-            let (k0, k1) = ((lo.min(hi) / cell).ceil() as i64, (lo.max(hi) / cell).floor() as i64);
+            let (k0, k1) = ((lo.min(hi) / cell).ceil().max(0.0) as i64, (lo.max(hi) / cell).floor().min(lines as f64) as i64);
             for k in k0..=k1 {
                 let t = (k as f64 * cell - lo) / delta;
                 if t > 0.0 && t < 1.0 {
@@ -177,6 +190,34 @@ mod tests {
         }
         let interior = fidelity(&TargetShape::rectangle(DVec2::splat(10.0), 80.0, 80.0).unwrap(), &g.polylines, &|_| 1.0, &[10.0]).unwrap();
         assert!(interior[0].relative_l1 < 1e-12 && interior[0].max_abs_error < 1e-12, "{:?}", interior[0]);
+    }
+
+    /// A line far longer than the grid measures the same as its part over the grid (and is
+    /// split only at the grid's own lines); non-finite points and targets are errors.
+    #[test]
+    fn long_segments_are_clipped_and_non_finite_input_is_an_error() {
+        let shape = TargetShape::square(100.0).unwrap();
+        let lines = |x0: f64, x1: f64| -> Vec<Vec<DVec2>> {
+            (0..50).map(|k| vec![DVec2::new(x0, 1.0 + 2.0 * k as f64), DVec2::new(x1, 1.0 + 2.0 * k as f64)]).collect()
+        };
+        let clipped = fidelity(&shape, &lines(0.0, 100.0), &|_| 0.5, &[10.0]).unwrap();
+        // 2·10⁸ grid lines per segment beyond the grid: without the clipping this does not end.
+        let long = fidelity(&shape, &lines(-1e9, 1e9), &|_| 0.5, &[10.0]).unwrap();
+        assert_eq!(clipped[0].cells, 100);
+        assert!(clipped[0].relative_l1 < 1e-12, "{:?}", clipped[0]);
+        // Equal up to the rounding of t on a 2·10⁹ mm segment (~1e-7 relative).
+        assert!((long[0].compared_length_mm - clipped[0].compared_length_mm).abs() < 1e-3, "{long:?} {clipped:?}");
+        assert!(long[0].relative_l1 < 1e-6, "{long:?}");
+        let mut bad = lines(0.0, 100.0);
+        bad[3][1].x = f64::NAN;
+        match fidelity(&shape, &bad, &|_| 0.5, &[10.0]) {
+            Err(Error::NonFinite { argument, .. }) => assert_eq!(argument, "segments[3][1]"),
+            other => panic!("{other:?}"),
+        }
+        match fidelity(&shape, &lines(0.0, 100.0), &|p| if p.x > 50.0 { f64::INFINITY } else { 0.5 }, &[10.0]) {
+            Err(Error::NonFinite { argument, .. }) => assert!(argument.starts_with("target"), "{argument}"),
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]
