@@ -14,6 +14,11 @@ use common::grid_medial;
 
 /// Two components (so there is travel), a bbox pass, two layers, smoothing and resampling.
 fn sample() -> (Toolpath, Tour) {
+    sample_with(|o| o)
+}
+
+/// [`sample`] with its toolpath options changed by `change`.
+fn sample_with(change: impl Fn(ToolpathOptions) -> ToolpathOptions) -> (Toolpath, Tour) {
     let a = grid_medial(3, 1.0, DVec2::ZERO);
     let b = grid_medial(2, 1.0, DVec2::new(5.0, 1.0));
     let n = a.vertex_count() as u32;
@@ -22,7 +27,7 @@ fn sample() -> (Toolpath, Tour) {
     let g = PatternGraph::from_edges(pos, edges).unwrap();
     let t = tour(&g, &TourOptions::default(), &mut Progress::none()).unwrap();
     let shape = TargetShape::rectangle(DVec2::new(-0.5, -0.5), 8.0, 4.0).unwrap();
-    let o = ToolpathOptions::default().with_extra_pass(ExtraPass::BoundingBox).with_smoothing(0.05).with_max_segment(0.5);
+    let o = change(ToolpathOptions::default().with_extra_pass(ExtraPass::BoundingBox).with_smoothing(0.05).with_max_segment(0.5));
     let tp = toolpath(&g, &t, &shape, &o, &mut Progress::none()).unwrap();
     tp.validate().unwrap();
     (tp, t)
@@ -244,8 +249,7 @@ fn gcode_has_one_g1_per_point_and_brackets_extrusion() {
             tp.layers.iter().flat_map(|l| &l.segments).filter(|s| s.kind.is_extrusion()).map(|s| s.points.len() - 1).collect();
         assert_eq!(brackets, expect);
     }
-    let fast = ToolpathOptions { travel_speed_mm_s: 200.0, ..tp.options.clone() };
-    let tp2 = Toolpath { options: fast, ..tp.clone() };
+    let tp2 = sample_with(|o| o.with_travel_speed(200.0)).0;
     let g2 = to_gcode(&tp2, &GcodeOptions::default().with_decimals(2).with_header(false)).unwrap();
     assert!(g2.contains(" F12000.0") && g2.starts_with("G21"));
     assert!(g2.lines().filter(|l| l.starts_with("G1 X")).all(|l| l.split(' ').nth(1).unwrap().split('.').nth(1).unwrap().len() == 2));
@@ -275,4 +279,43 @@ fn writers_write_files_and_name_the_path_on_failure() {
     assert!(matches!(write_gcode(dir.join("missing/x.gcode"), &tp, &GcodeOptions::default()), Err(Error::Io { .. })));
     assert!(matches!(write_toolpath_svg(dir.join("missing/x.svg"), &tp, None, &SvgOptions::default()), Err(Error::Io { .. })));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The fields of a toolpath are public: the exports validate it first, so a non-finite point,
+/// an empty first segment, a speed that is not positive or metrics that do not describe the
+/// layers are errors naming the toolpath, never a panic, a hang or `NaN` in G-code.
+#[test]
+fn exports_refuse_a_hand_broken_toolpath() {
+    let (tp, t) = sample();
+    let mut nan = tp.clone();
+    nan.layers[0].segments.iter_mut().find(|s| s.points.len() > 2).unwrap().points[2].x = f64::NAN;
+    let mut inf = tp.clone();
+    inf.layers[0].segments[0].points[1].y = f64::INFINITY;
+    let mut empty = tp.clone();
+    empty.layers[0].segments[0].points.clear();
+    let mut fast = tp.clone();
+    fast.options.speed_mm_s = -83.0;
+    let mut lied = tp.clone();
+    lied.metrics.pattern_length_mm *= 2.0;
+    let mut lied_layer = tp.clone();
+    lied_layer.metrics.per_layer[1].travel_length_mm += 1.0;
+    let dir = std::env::temp_dir().join(format!("decayfab-export-broken-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, bad) in
+        [("nan", &nan), ("inf", &inf), ("empty", &empty), ("speed", &fast), ("metrics", &lied), ("layer metrics", &lied_layer)]
+    {
+        let named = |r: Result<String, Error>| {
+            let e = r.expect_err(name).to_string();
+            assert!(e.contains("toolpath"), "{name}: {e}");
+        };
+        named(to_gcode(bad, &GcodeOptions::default()));
+        named(toolpath_svg(bad, None, &SvgOptions::default()));
+        named(to_json(bad, Some(&t.metrics), &[]));
+        let path = dir.join("broken.csv");
+        let e = write_csv(&path, bad).expect_err(name).to_string();
+        assert!(e.contains("toolpath"), "{name}: {e}");
+        assert!(!path.exists(), "{name}: nothing is written");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(to_gcode(&tp, &GcodeOptions::default()).is_ok());
 }

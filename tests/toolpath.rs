@@ -268,6 +268,17 @@ fn bad_options_and_tours_are_errors() {
     assert!(toolpath(&g, &wrong, &shape, &d, &mut Progress::none()).unwrap_err().to_string().contains("tour"));
     let mut stop = |_f: f64| false;
     assert_eq!(toolpath(&g, &t, &shape, &d, &mut Progress::new(&mut stop)), Err(Error::Cancelled));
+    // The graph's fields are public: an edge of the tour moved to a vertex that does not exist,
+    // or a position made NaN, is an error naming the graph (it used to index out of bounds).
+    let used = t.steps[0].edge as usize;
+    let mut foreign = g.clone();
+    foreign.edges[used][1] = 999;
+    let e = toolpath(&foreign, &t, &shape, &d, &mut Progress::none()).unwrap_err();
+    assert!(matches!(&e, Error::InvalidArgument { argument, .. } if argument == "graph"), "{e}");
+    let mut nan = g.clone();
+    nan.positions[t.vertices[3] as usize].y = f64::NAN;
+    let e = toolpath(&nan, &t, &shape, &d, &mut Progress::none()).unwrap_err();
+    assert!(matches!(&e, Error::InvalidArgument { argument, .. } if argument == "graph"), "{e}");
 }
 
 #[test]
@@ -289,9 +300,19 @@ fn same_input_same_toolpath_and_validate_catches_breaks() {
     let mut swapped = a.clone();
     swapped.layers.swap(0, 1);
     assert!(swapped.validate().is_err());
-    let mut lied = a;
+    let mut lied = a.clone();
     lied.metrics.print_time_s *= 1.01;
     assert!(lied.validate().is_err());
+    // Every metric the layers determine is compared, and the options are checked.
+    let mut lied = a.clone();
+    lied.metrics.max_turn_deg += 1.0;
+    assert!(lied.validate().is_err());
+    let mut lied = a.clone();
+    lied.metrics.per_layer[0].points += 1;
+    assert!(lied.validate().is_err());
+    let mut bad_speed = a;
+    bad_speed.options.speed_mm_s = 0.0;
+    assert!(bad_speed.validate().unwrap_err().to_string().contains("toolpath.options.speed_mm_s"));
 }
 
 #[test]

@@ -16,6 +16,7 @@ use std::path::Path;
 pub const CSV_HEADER: &str = "layer,segment,kind,x_mm,y_mm,z_mm,extrude,cumulative_mm";
 
 /// The toolpath as CSV text: the header plus `toolpath.point_count()` rows, `\n` line ends.
+/// Writes the points as they are ([`write_csv`] validates the toolpath first).
 pub fn to_csv(toolpath: &Toolpath) -> String {
     let mut out = String::with_capacity(64 * (toolpath.point_count() + 1));
     out.push_str(CSV_HEADER);
@@ -40,7 +41,8 @@ pub fn to_csv(toolpath: &Toolpath) -> String {
     out
 }
 
-/// Writes [`to_csv`] to `path`.
+/// Writes [`to_csv`] to `path`. Errors: a toolpath that fails [`Toolpath::validate`]; I/O.
 pub fn write_csv(path: impl AsRef<Path>, toolpath: &Toolpath) -> Result<()> {
+    toolpath.validate()?;
     crate::io::write_text(path.as_ref(), &to_csv(toolpath))
 }

@@ -67,9 +67,12 @@ impl GcodeOptions {
 }
 
 /// The toolpath as G-code text (see the module documentation), `\n` line ends.
-/// Errors: bad options (`InvalidArgument`/`OutOfRange` naming the field).
+/// Errors: bad options (`InvalidArgument`/`OutOfRange` naming the field); a toolpath that
+/// fails [`Toolpath::validate`] (its fields are public: a non-finite point or a speed that is
+/// not positive must not reach a machine).
 pub fn to_gcode(toolpath: &Toolpath, options: &GcodeOptions) -> Result<String> {
     options.validate()?;
+    toolpath.validate()?;
     let o = &toolpath.options;
     let m = &toolpath.metrics;
     let d = options.decimals;

@@ -291,8 +291,10 @@ pub fn tour_metrics_json(m: &TourMetrics) -> JsonValue {
 pub const RESERVED_KEYS: [&str; 5] = ["format", "version", "toolpath", "options", "tour"];
 
 /// The JSON report (see the module documentation), ending with a newline.
-/// Errors: an `extra` key that is reserved or repeated (`InvalidArgument` "extra").
+/// Errors: an `extra` key that is reserved or repeated (`InvalidArgument` "extra"); a toolpath
+/// that fails [`Toolpath::validate`] (the report must describe exactly these layers).
 pub fn to_json(toolpath: &Toolpath, tour: Option<&TourMetrics>, extra: &[(&str, JsonValue)]) -> Result<String> {
+    toolpath.validate()?;
     let mut top: Vec<(String, JsonValue)> = vec![
         ("format".into(), "decayfab-toolpath".into()),
         ("version".into(), JsonValue::Int(1)),

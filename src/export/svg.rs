@@ -84,9 +84,11 @@ impl SvgOptions {
     }
 }
 
-/// The preview document. `shape` adds its outline underneath. Errors: bad options.
+/// The preview document. `shape` adds its outline underneath. Errors: bad options; a toolpath
+/// that fails [`Toolpath::validate`].
 pub fn toolpath_svg(toolpath: &Toolpath, shape: Option<&TargetShape>, options: &SvgOptions) -> Result<String> {
     options.validate()?;
+    toolpath.validate()?;
     let all: Vec<DVec2> = toolpath.layers.iter().flat_map(|l| &l.segments).flat_map(|s| s.points.iter().copied()).collect();
     let mut b = Aabb::from_points(&all).unwrap_or(Aabb { min: DVec2::ZERO, max: DVec2::ONE });
     if let Some(s) = shape {

@@ -368,27 +368,31 @@ impl Toolpath {
         a
     }
 
-    /// Checks the invariants: ≥ 1 layer, finite strictly increasing z, every segment ≥ 2 finite
-    /// points and positive length, every segment (also across layers) starting exactly where the
-    /// previous one ended, and metrics equal to a recomputation (1e-9 relative).
+    /// Checks the invariants: valid options, ≥ 1 layer, finite strictly increasing z, every
+    /// segment ≥ 2 finite points and positive length, every segment (also across layers)
+    /// starting exactly where the previous one ended, and every metric that the layers determine
+    /// equal to a recomputation (counts exactly, the rest to 1e-9 relative); the three that they
+    /// do not (input turn, smoothed corners, smoothing deviation) finite and ≥ 0. The exports
+    /// call it first, since the fields are public.
     pub fn validate(&self) -> Result<()> {
+        self.options.validate().map_err(|e| e.prefixed("toolpath."))?;
         if self.layers.is_empty() {
-            return Err(Error::Internal("toolpath: no layers".into()));
+            return Err(Error::invalid("toolpath", "no layers"));
         }
         let mut prev_end: Option<DVec2> = None;
         for (li, layer) in self.layers.iter().enumerate() {
             if !layer.z_mm.is_finite() || (li > 0 && !(layer.z_mm > self.layers[li - 1].z_mm)) {
-                return Err(Error::Internal(format!("toolpath: layer {li} z = {} not finite or not above the layer below", layer.z_mm)));
+                return Err(Error::invalid("toolpath", format!("layer {li} z = {} not finite or not above the layer below", layer.z_mm)));
             }
             if layer.segments.is_empty() {
-                return Err(Error::Internal(format!("toolpath: layer {li} has no segments")));
+                return Err(Error::invalid("toolpath", format!("layer {li} has no segments")));
             }
             for (si, s) in layer.segments.iter().enumerate() {
-                if s.points.len() < 2 || !(s.length() > 0.0) {
-                    return Err(Error::Internal(format!("toolpath: layer {li} segment {si} is empty")));
-                }
                 if let Some(i) = s.points.iter().position(|p| !p.is_finite()) {
-                    return Err(Error::Internal(format!("toolpath: layer {li} segment {si} point {i} is not finite")));
+                    return Err(Error::invalid("toolpath", format!("layer {li} segment {si} point {i} is not finite")));
+                }
+                if s.points.len() < 2 || !(s.length() > 0.0) {
+                    return Err(Error::invalid("toolpath", format!("layer {li} segment {si} is empty")));
                 }
                 if let Some(e) = prev_end {
                     if s.points[0] != e {
@@ -403,13 +407,50 @@ impl Toolpath {
         let m = &self.metrics;
         let again = measure(&self.layers, &self.options, m.input_max_turn_deg, m.smoothed_corners, m.max_smoothing_deviation_mm);
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
-        if again.segment_count != m.segment_count
-            || again.point_count != m.point_count
-            || !close(again.total_extruded_mm, m.total_extruded_mm)
-            || !close(again.travel_length_mm, m.travel_length_mm)
-            || !close(again.print_time_s, m.print_time_s)
+        let layer_matches = |a: &LayerMetrics, b: &LayerMetrics| {
+            (a.segments, a.points) == (b.segments, b.points)
+                && [
+                    (a.z_mm, b.z_mm),
+                    (a.pattern_length_mm, b.pattern_length_mm),
+                    (a.pass_length_mm, b.pass_length_mm),
+                    (a.travel_length_mm, b.travel_length_mm),
+                    (a.extruded_mm, b.extruded_mm),
+                    (a.print_time_s, b.print_time_s),
+                ]
+                .iter()
+                .all(|&(x, y)| close(x, y))
+        };
+        let counts = [
+            (again.layers, m.layers),
+            (again.segment_count, m.segment_count),
+            (again.extrusion_segment_count, m.extrusion_segment_count),
+            (again.travel_segment_count, m.travel_segment_count),
+            (again.point_count, m.point_count),
+        ];
+        let values = [
+            (again.pattern_length_mm, m.pattern_length_mm),
+            (again.pass_length_mm, m.pass_length_mm),
+            (again.travel_length_mm, m.travel_length_mm),
+            (again.total_extruded_mm, m.total_extruded_mm),
+            (again.extrusion_time_s, m.extrusion_time_s),
+            (again.travel_time_s, m.travel_time_s),
+            (again.print_time_s, m.print_time_s),
+            (again.max_turn_deg, m.max_turn_deg),
+            (again.max_segment_length_mm, m.max_segment_length_mm),
+        ];
+        if counts.iter().any(|(a, b)| a != b)
+            || !values.iter().all(|&(a, b)| close(a, b))
+            || again.per_layer.len() != m.per_layer.len()
+            || !again.per_layer.iter().zip(&m.per_layer).all(|(a, b)| layer_matches(a, b))
         {
-            return Err(Error::Internal("toolpath: metrics do not match the layers".into()));
+            return Err(Error::invalid("toolpath", "metrics do not match the layers"));
+        }
+        if !(m.input_max_turn_deg >= 0.0
+            && m.input_max_turn_deg.is_finite()
+            && m.max_smoothing_deviation_mm >= 0.0
+            && m.max_smoothing_deviation_mm.is_finite())
+        {
+            return Err(Error::invalid("toolpath", "input_max_turn_deg or max_smoothing_deviation_mm is negative or not finite"));
         }
         Ok(())
     }
@@ -544,6 +585,10 @@ fn check_tour(graph: &PatternGraph, tour: &Tour) -> Result<()> {
         return bad("circuit offsets, steps and vertices do not agree".into());
     }
     // In parallel; if anything is wrong, the sequential pass below names the first problem.
+    // The graph's fields are public: the ends of every edge used must be vertices with finite
+    // positions (the path is read from them).
+    let n = graph.vertex_count();
+    let vertex_ok = |v: u32| (v as usize) < n && graph.positions[v as usize].is_finite();
     use rayon::prelude::*;
     let fine = (0..tour.circuit_count()).all(|c| {
         let steps = tour.circuit(c);
@@ -553,7 +598,12 @@ fn check_tour(graph: &PatternGraph, tour: &Tour) -> Result<()> {
                 return false;
             }
             let next = steps[(i + 1) % steps.len()];
-            next.edge < graph.edge_count() as u32 && s.to(graph) == next.from(graph) && tour.vertices[o[c] as usize + i] == s.from(graph)
+            let (from, to) = (s.from(graph), s.to(graph));
+            vertex_ok(from)
+                && vertex_ok(to)
+                && next.edge < graph.edge_count() as u32
+                && to == next.from(graph)
+                && tour.vertices[o[c] as usize + i] == from
         })
     });
     if fine {
@@ -564,6 +614,12 @@ fn check_tour(graph: &PatternGraph, tour: &Tour) -> Result<()> {
         for (i, s) in steps.iter().enumerate() {
             if s.edge as usize >= graph.edge_count() {
                 return bad(format!("step {i} of circuit {c} uses edge {} of a graph with {} edges", s.edge, graph.edge_count()));
+            }
+            if let Some(v) = [s.from(graph), s.to(graph)].into_iter().find(|&v| !vertex_ok(v)) {
+                return Err(Error::invalid(
+                    "graph",
+                    format!("edge {} (step {i} of circuit {c}) ends at vertex {v}, which is out of range or not finite", s.edge),
+                ));
             }
             let next = steps[(i + 1) % steps.len()];
             if s.to(graph) != next.from(graph) || tour.vertices[o[c] as usize + i] != s.from(graph) {
