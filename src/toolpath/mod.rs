@@ -283,6 +283,17 @@ pub struct LayerMetrics {
     pub points: usize,
 }
 
+impl LayerMetrics {
+    /// The counts, then the values, that the layer's segments determine (what
+    /// [`Toolpath::validate`] compares with a recomputation).
+    fn counts(&self) -> [usize; 2] {
+        [self.segments, self.points]
+    }
+    fn values(&self) -> [f64; 6] {
+        [self.z_mm, self.pattern_length_mm, self.pass_length_mm, self.travel_length_mm, self.extruded_mm, self.print_time_s]
+    }
+}
+
 /// Measurements of a toolpath (all layers unless the name says otherwise).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ToolpathMetrics {
@@ -314,6 +325,27 @@ pub struct ToolpathMetrics {
     pub max_segment_length_mm: f64,
     /// Per layer, bottom up.
     pub per_layer: Vec<LayerMetrics>,
+}
+
+impl ToolpathMetrics {
+    /// The counts, then the values, that the layers determine (all but the input turn, the
+    /// smoothed corners and the smoothing deviation, which describe the input and the smoothing).
+    fn counts(&self) -> [usize; 5] {
+        [self.layers, self.segment_count, self.extrusion_segment_count, self.travel_segment_count, self.point_count]
+    }
+    fn values(&self) -> [f64; 9] {
+        [
+            self.pattern_length_mm,
+            self.pass_length_mm,
+            self.travel_length_mm,
+            self.total_extruded_mm,
+            self.extrusion_time_s,
+            self.travel_time_s,
+            self.print_time_s,
+            self.max_turn_deg,
+            self.max_segment_length_mm,
+        ]
+    }
 }
 
 /// A toolpath as flat per-point arrays ([`Toolpath::point_arrays`]), `n = point_count()`.
@@ -396,9 +428,10 @@ impl Toolpath {
                 }
                 if let Some(e) = prev_end {
                     if s.points[0] != e {
-                        return Err(Error::Internal(format!(
-                            "toolpath: layer {li} segment {si} does not start where the previous segment ended"
-                        )));
+                        return Err(Error::invalid(
+                            "toolpath",
+                            format!("layer {li} segment {si} does not start where the previous segment ended"),
+                        ));
                     }
                 }
                 prev_end = s.points.last().copied();
@@ -406,42 +439,11 @@ impl Toolpath {
         }
         let m = &self.metrics;
         let again = measure(&self.layers, &self.options, m.input_max_turn_deg, m.smoothed_corners, m.max_smoothing_deviation_mm);
-        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
-        let layer_matches = |a: &LayerMetrics, b: &LayerMetrics| {
-            (a.segments, a.points) == (b.segments, b.points)
-                && [
-                    (a.z_mm, b.z_mm),
-                    (a.pattern_length_mm, b.pattern_length_mm),
-                    (a.pass_length_mm, b.pass_length_mm),
-                    (a.travel_length_mm, b.travel_length_mm),
-                    (a.extruded_mm, b.extruded_mm),
-                    (a.print_time_s, b.print_time_s),
-                ]
-                .iter()
-                .all(|&(x, y)| close(x, y))
-        };
-        let counts = [
-            (again.layers, m.layers),
-            (again.segment_count, m.segment_count),
-            (again.extrusion_segment_count, m.extrusion_segment_count),
-            (again.travel_segment_count, m.travel_segment_count),
-            (again.point_count, m.point_count),
-        ];
-        let values = [
-            (again.pattern_length_mm, m.pattern_length_mm),
-            (again.pass_length_mm, m.pass_length_mm),
-            (again.travel_length_mm, m.travel_length_mm),
-            (again.total_extruded_mm, m.total_extruded_mm),
-            (again.extrusion_time_s, m.extrusion_time_s),
-            (again.travel_time_s, m.travel_time_s),
-            (again.print_time_s, m.print_time_s),
-            (again.max_turn_deg, m.max_turn_deg),
-            (again.max_segment_length_mm, m.max_segment_length_mm),
-        ];
-        if counts.iter().any(|(a, b)| a != b)
-            || !values.iter().all(|&(a, b)| close(a, b))
+        let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9 * x.abs().max(y.abs()).max(1.0));
+        if again.counts() != m.counts()
+            || !close(&again.values(), &m.values())
             || again.per_layer.len() != m.per_layer.len()
-            || !again.per_layer.iter().zip(&m.per_layer).all(|(a, b)| layer_matches(a, b))
+            || !again.per_layer.iter().zip(&m.per_layer).all(|(a, b)| a.counts() == b.counts() && close(&a.values(), &b.values()))
         {
             return Err(Error::invalid("toolpath", "metrics do not match the layers"));
         }
