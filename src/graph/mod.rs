@@ -209,30 +209,30 @@ impl PatternGraph {
             let p = self.positions[i];
             return Err(Error::NonFinite { argument: format!("graph.positions[{i}]"), value: if p.x.is_finite() { p.y } else { p.x } });
         }
-        // Before the rotation check below looks up the far end of every edge. A loop or an
-        // edge of zero length has no direction (the tours' turns would be NaN).
-        let bad_edge = |&[a, b]: &[u32; 2]| a as usize >= n || b as usize >= n || self.positions[a as usize] == self.positions[b as usize];
-        if let Some(e) = self.edges.par_iter().position_first(bad_edge) {
-            let [a, b] = self.edges[e];
-            return Err(Error::invalid(
-                "graph",
-                if a as usize >= n || b as usize >= n {
-                    format!("edge {e} joins vertices ({a}, {b}), out of range for {n} vertices")
-                } else {
-                    format!("edge {e} joins vertices ({a}, {b}) at the same position (a loop or an edge of zero length)")
-                },
-            ));
-        }
-        // Per vertex, in parallel (the first bad vertex in index order is reported).
+        // Per vertex, in parallel (the first bad vertex in index order is reported). Every end
+        // listed at its own vertex, none twice and 2·#E of them: then every end is listed, so
+        // checking each end's far vertex here checks both ends of every edge.
         let bad = (0..n as u32).into_par_iter().with_min_len(1024).find_map_first(|v| {
             let ends = self.ends(v);
             for x in ends {
                 if x.edge as usize >= self.edges.len() || x.end > 1 || self.vertex_at(*x) != v {
                     return Some(format!("vertex {v} lists a foreign end {x:?}"));
                 }
+                // Before the rotation check below looks up the far end. A loop or an edge of
+                // zero length has no direction (the tours' turns would be NaN).
+                let far = self.opposite_vertex(*x);
+                if far as usize >= n {
+                    return Some(format!("edge {} joins vertices ({v}, {far}), out of range for {n} vertices", x.edge));
+                }
+                if self.positions[far as usize] == self.positions[v as usize] {
+                    return Some(format!(
+                        "edge {} joins vertices ({v}, {far}) at the same position (a loop or an edge of zero length)",
+                        x.edge
+                    ));
+                }
             }
             // Every end is listed at its own vertex only, so a repeat can only be within one
-            // vertex's list; with 2·#E entries and no repeat, every end is listed.
+            // vertex's list.
             if let Some(x) = repeated_end(ends) {
                 return Some(format!("end {x:?} listed twice"));
             }

@@ -463,7 +463,8 @@ impl Toolpath {
 /// Inputs: `graph` (positions in mm) and a `tour` of it with ≥ 1 circuit; `shape` (the extra
 /// pass and the default start corner); `options`. Output: `options.layers` layers.
 /// Errors: bad options (`InvalidArgument`/`NonFinite`/`OutOfRange` naming the field); a tour
-/// that does not fit the graph or has no edges (`InvalidArgument` "tour"); more than
+/// that does not fit the graph or has no edges (`InvalidArgument` "tour"); a graph whose edges
+/// in the tour end at missing vertices or non-finite positions (`InvalidArgument` "graph"); more than
 /// [`MAX_POINTS`] points (`OutOfRange`); `Cancelled`.
 pub fn toolpath(
     graph: &PatternGraph,
