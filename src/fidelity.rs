@@ -201,7 +201,7 @@ mod tests {
             (0..50).map(|k| vec![DVec2::new(x0, 1.0 + 2.0 * k as f64), DVec2::new(x1, 1.0 + 2.0 * k as f64)]).collect()
         };
         let clipped = fidelity(&shape, &lines(0.0, 100.0), &|_| 0.5, &[10.0]).unwrap();
-        // 2·10⁸ grid lines per segment beyond the grid: without the clipping this does not end.
+        // 2·10⁸ grid lines per segment beyond the grid: unclipped, 2·10⁸ split points each.
         let long = fidelity(&shape, &lines(-1e9, 1e9), &|_| 0.5, &[10.0]).unwrap();
         assert_eq!(clipped[0].cells, 100);
         assert!(clipped[0].relative_l1 < 1e-12, "{:?}", clipped[0]);
