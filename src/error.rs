@@ -84,6 +84,19 @@ pub fn check_finite(argument: impl std::fmt::Display, value: f64) -> Result<f64>
     }
 }
 
+/// Fails with `NonFinite` on the first point of `points` with a non-finite coordinate, naming
+/// it `{argument}[i]` and giving that coordinate (in parallel; the lowest index is reported).
+pub fn check_finite_points(argument: impl std::fmt::Display, points: &[glam::DVec2]) -> Result<()> {
+    use rayon::prelude::*;
+    match points.par_iter().with_min_len(1 << 14).position_first(|p| !p.is_finite()) {
+        None => Ok(()),
+        Some(i) => {
+            let p = points[i];
+            Err(Error::NonFinite { argument: format!("{argument}[{i}]"), value: if p.x.is_finite() { p.y } else { p.x } })
+        }
+    }
+}
+
 /// Fails unless `value` is finite and in `[min, max]`.
 pub fn check_range(argument: impl std::fmt::Display, value: f64, min: f64, max: f64) -> Result<f64> {
     check_finite(&argument, value)?;

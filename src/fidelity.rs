@@ -5,7 +5,7 @@
 //! cell mean of the target L(x). Reported per cell size: relative L1 error
 //! Σ|measured − target| / Σ target, the largest absolute error, and Pearson's r.
 
-use crate::error::{check_positive, Error, Result};
+use crate::error::{check_finite_points, check_positive, Error, Result};
 use crate::shape::TargetShape;
 use glam::DVec2;
 
@@ -44,10 +44,7 @@ pub fn fidelity(
     cell_sizes_mm: &[f64],
 ) -> Result<Vec<Fidelity>> {
     for (i, poly) in segments.iter().enumerate() {
-        if let Some(j) = poly.iter().position(|p| !p.is_finite()) {
-            let p = poly[j];
-            return Err(Error::NonFinite { argument: format!("segments[{i}][{j}]"), value: if p.x.is_finite() { p.y } else { p.x } });
-        }
+        check_finite_points(format_args!("segments[{i}]"), poly)?;
     }
     cell_sizes_mm.iter().map(|&c| fidelity_at(shape, segments, target, c)).collect()
 }

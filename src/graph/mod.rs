@@ -18,7 +18,7 @@ mod medial;
 pub use dual::{dual_graph, dual_graph_with, DualEdge, DualGraph, DualOptions, DualVertex};
 pub use medial::{medial_graph, MedialGraph};
 
-use crate::error::{Error, Result};
+use crate::error::{check_finite_points, Error, Result};
 use glam::DVec2;
 
 /// One end of an edge: edge id and which end (0 = `edges[e][0]`, 1 = `edges[e][1]`).
@@ -46,11 +46,7 @@ impl PatternGraph {
     /// vertex's incident edges by angle (counter-clockwise from +x). `O(E log E)`.
     pub fn from_edges(positions: Vec<DVec2>, edges: Vec<[u32; 2]>) -> Result<PatternGraph> {
         let n = positions.len();
-        for (i, p) in positions.iter().enumerate() {
-            if !p.is_finite() {
-                return Err(Error::NonFinite { argument: format!("positions[{i}]"), value: if p.x.is_finite() { p.y } else { p.x } });
-            }
-        }
+        check_finite_points("positions", &positions)?;
         if edges.len() > (u32::MAX / 2) as usize || n > u32::MAX as usize {
             return Err(Error::out_of_range("edges.len()", edges.len() as f64, 0.0, (u32::MAX / 2) as f64));
         }
@@ -205,10 +201,7 @@ impl PatternGraph {
             }
         }
         use rayon::prelude::*;
-        if let Some(i) = self.positions.par_iter().position_first(|p| !p.is_finite()) {
-            let p = self.positions[i];
-            return Err(Error::NonFinite { argument: format!("graph.positions[{i}]"), value: if p.x.is_finite() { p.y } else { p.x } });
-        }
+        check_finite_points("graph.positions", &self.positions)?;
         // Per vertex, in parallel (the first bad vertex in index order is reported). Every end
         // listed at its own vertex, none twice and 2·#E of them: then every end is listed, so
         // checking each end's far vertex here checks both ends of every edge.
