@@ -6,7 +6,7 @@ use std::fmt;
 /// Result alias used throughout the crate.
 pub type Result<T> = std::result::Result<T, Error>;
 
-/// What went wrong. Variants map one-to-one onto the stable C status codes (issue 4).
+/// What went wrong. Variants map one-to-one onto the stable C status codes.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
     /// An argument is outside its domain (wrong count, bad geometry, unknown option...).

@@ -1,4 +1,4 @@
-//! Fidelity of a toolpath to its material-density target (pipeline.md §8, primary measure).
+//! Fidelity of a toolpath to its material-density target (docs/pipeline.md §8, primary measure).
 //!
 //! The path is clipped into square cells of a given size; in each cell fully inside the shape,
 //! the measured length density (path length in the cell / cell area, 1/mm) is compared with the

@@ -1,8 +1,8 @@
-//! The one entry point that runs every stage (pipeline.md §1–8): shape + material density +
+//! The one entry point that runs every stage (docs/pipeline.md §1–8): shape + material density +
 //! direction field → points → triangles → aligned triangles → quad-dominant mesh → Eulerian
 //! pattern graph → tour → toolpath, with every intermediate and one metrics report.
 //!
-//! Pattern scale (pipeline.md §6): with the medial graph (default) the mesh is aligned to the
+//! Pattern scale (docs/pipeline.md §6): with the medial graph (default) the mesh is aligned to the
 //! field rotated by 45° and dithered with `MeshKind::QuadMedial` (quad edge h = √2·s), so the
 //! straight strands run along the field at bead spacing s. With the dual graph the mesh is
 //! aligned to the field itself and dithered with `MeshKind::Quad`.
@@ -159,7 +159,7 @@ impl PipelineOptions {
     }
 }
 
-/// The numbers of one run (pipeline.md §5–8).
+/// The numbers of one run (docs/pipeline.md §5–8).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PipelineMetrics {
     pub points: usize,

@@ -1,4 +1,4 @@
-//! Stage 5 — quadrangulation (pipeline.md §5): pair the triangles of a triangle mesh into
+//! Stage 5 — quadrangulation (docs/pipeline.md §5): pair the triangles of a triangle mesh into
 //! strictly convex quads by removing one diagonal per pair.
 //!
 //! [`quadrangulate`] takes a [`PolyMesh`] (triangles; other faces are kept as they are) and a
@@ -58,7 +58,7 @@
 //!   partner.
 //!
 //! **Default: `Matching` with `max_cardinality`.** Greedy pairing depends on the points being
-//! aligned with the field beforehand (pipeline.md §5 measured 86.8% for unaligned Poisson-disk
+//! aligned with the field beforehand (docs/pipeline.md §5 measured 86.8% for unaligned Poisson-disk
 //! points against 98.2% with a matching); the matching gives the most quads the candidates allow
 //! at a small extra cost.
 //!

@@ -1,5 +1,5 @@
 //! Stage 3 — triangulation: constrained Delaunay of the dithered samples plus the resampled
-//! boundary, clipped to the target shape (pipeline.md §3).
+//! boundary, clipped to the target shape (docs/pipeline.md §3).
 //!
 //! [`triangulate`] works in four steps:
 //! 1. **Boundary.** Every ring of the shape (outer CCW, holes CW) is resampled at the local

@@ -115,7 +115,7 @@ fn uniform_square(angle_deg: f64, pattern: PatternKind) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Issue 3's acceptance: "constant field on a 150 mm square with uniform density: ≥ 95 % of
+/// Acceptance on the uniform square: "constant field on a 150 mm square with uniform density: ≥ 95 % of
 /// triangles merged greedily and ≥ 98 % with matching; length-weighted mean deviation of
 /// toolpath segments from the field ≤ 8°" — asserted for both methods, with the pipeline's
 /// default options otherwise (lattice alignment, quads of η ≥ 0.6).
@@ -185,9 +185,9 @@ fn uniform_square_other_angles() {
     }
 }
 
-/// Fidelity (pipeline.md §8) of the point, line and gyroid sources on 150 mm squares at a
-/// 1.5–6 mm spacing range: issue 3's acceptance at 10 mm cells is relative L1 ≤ 10 % and
-/// Pearson r ≥ 0.95 (measured 2026-12-13: L1 0.064–0.069, r 0.983–0.991).
+/// Fidelity (docs/pipeline.md §8) of the point, line and gyroid sources on 150 mm squares at a
+/// 1.5–6 mm spacing range: the acceptance at 10 mm cells is relative L1 ≤ 10 % and
+/// Pearson r ≥ 0.95.
 #[test]
 fn fidelity_of_dense_patterns() {
     use decayfab::mapping::{MaterialDensity, StrandFamilies};

@@ -1,4 +1,4 @@
-//! Stage 4b — alignment (pipeline.md §4): move the vertices of a triangle mesh and flip its edges
+//! Stage 4b — alignment (docs/pipeline.md §4): move the vertices of a triangle mesh and flip its edges
 //! so that its edges run along a cross field, keeping the shape, the boundary and the spacing.
 //!
 //! [`align`] iterates, after Lai, Kobbelt and Hu (2008):
@@ -96,7 +96,7 @@ pub enum FieldSmoothing {
 /// The spacing term of the relocation rule (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum RelocationRule {
-    /// pipeline.md §4 verbatim: x‴ = (x1 + x3)/2.
+    /// docs/pipeline.md §4 verbatim: x‴ = (x1 + x3)/2.
     Lkh,
     /// x‴ splits [x3, x1] in the ratio of the target spacings at the two edges (default).
     #[default]

@@ -2,7 +2,7 @@
 //!
 //! One file per pipeline stage, mirroring `src/`; no algorithm code lives here. Each entry
 //! point validates its arguments, converts them, calls the Rust API and maps the outcome onto
-//! a status code. The contract (../shared/design/c-api.md) in short:
+//! a status code. The contract (docs/c-api.md) in short:
 //!
 //! - every fallible function returns an `int32_t` status: `DECAYFAB_OK` or a negative
 //!   `DECAYFAB_ERROR_*` code; on failure `decayfab_last_error_message` holds a message naming

@@ -1,4 +1,4 @@
-//! Stage 2 — dithering: from material density to points (pipeline.md §2).
+//! Stage 2 — dithering: from material density to points (docs/pipeline.md §2).
 //!
 //! [`dither`] turns the material density L(x) (path length per area, 1/mm) of a
 //! [`MaterialDensity`] into a point set whose local density n(x) (points/mm²) is what the chosen

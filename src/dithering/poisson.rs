@@ -10,7 +10,7 @@
 //!
 //! Calibration: c is measured, not assumed: [`calibrate`] samples r = 1 on a 60 × 60 square and
 //! counts the points in the central 40 × 40 (no boundary effect). For k = 30 this gives
-//! c = 0.624 (pipeline.md quotes 0.70 at maximality; Bridson with finite k stops short of maximal).
+//! c = 0.624 (docs/pipeline.md quotes 0.70 at maximality; Bridson with finite k stops short of maximal).
 //! In `Count(N)` mode the sampling is rerun (same seed) with c rescaled by achieved/N until the
 //! count is within 0.5% of N (at most 8 runs; the closest run is kept).
 

@@ -1,4 +1,4 @@
-//! Smoothed per-vertex cross field on a mesh (pipeline.md §4).
+//! Smoothed per-vertex cross field on a mesh (docs/pipeline.md §4).
 //!
 //! Per vertex z_i = e^{4iθ_i}. We minimise
 //!

@@ -1,4 +1,4 @@
-//! Stage 4a — direction fields (pipeline.md §4): where the strands of the pattern should run.
+//! Stage 4a — direction fields (docs/pipeline.md §4): where the strands of the pattern should run.
 //!
 //! A [`DirectionField`] gives a *cross* (4-RoSy) direction at every point: an angle θ in radians,
 //! counter-clockwise from +x, where θ and θ + k·90° name the same cross. Sources:

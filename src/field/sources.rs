@@ -1,4 +1,4 @@
-//! Analytic and sampled direction-field sources (pipeline.md §4). Every constructor validates
+//! Analytic and sampled direction-field sources (docs/pipeline.md §4). Every constructor validates
 //! its arguments and names the bad one; queries never panic.
 
 use super::{clean_confidence, complex_to_cross, cross_to_complex, DirectionField};

@@ -1,4 +1,4 @@
-//! The dual graph of a polygon mesh made Eulerian (pipeline.md §6): face centroids joined
+//! The dual graph of a polygon mesh made Eulerian (docs/pipeline.md §6): face centroids joined
 //! across interior edges, plus boundary paths pairing odd faces, plus (if needed) duplicated
 //! dual edges.
 //!

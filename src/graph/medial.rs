@@ -1,4 +1,4 @@
-//! The medial graph of a polygon mesh (pipeline.md §6): a vertex at the midpoint of every mesh
+//! The medial graph of a polygon mesh (docs/pipeline.md §6): a vertex at the midpoint of every mesh
 //! edge; every face contributes the cycle through its edge midpoints.
 //!
 //! Shapes (all index-based):

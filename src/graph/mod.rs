@@ -1,4 +1,4 @@
-//! Stage 6 — the pattern graph (pipeline.md §6): the plane graph whose Euler tour becomes the
+//! Stage 6 — the pattern graph (docs/pipeline.md §6): the plane graph whose Euler tour becomes the
 //! toolpath. This file holds the graph type shared with the tour stage; the builders
 //! [`medial_graph`] and [`dual_graph`] (of a quad-dominant mesh) live beside it.
 //!

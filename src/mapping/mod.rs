@@ -1,4 +1,4 @@
-//! Stage 1 — mapping: from design intent to material density (pipeline.md §1).
+//! Stage 1 — mapping: from design intent to material density (docs/pipeline.md §1).
 //!
 //! A [`DensityMap`] gives ρ(x) ∈ [0, 1], the fraction of "full" material at a point (mm).
 //! [`MaterialDensity`] turns ρ into path length per unit area L(x) (1/mm) from a bead

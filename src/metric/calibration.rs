@@ -373,7 +373,7 @@ fn rename(e: Error, to: &str) -> Error {
 /// g(t) = G_σ ∗ [ ḡ + (g(t₀) − ḡ)·e^{−λ·dt} ],   λ = λ₀·f(φ),   σ² = 2·D₀·f(φ)·dt,
 ///
 /// ḡ the image mean: dissolving material **fades** the contrast about the mean at rate λ, and
-/// water **diffuses** the pattern (pure diffusion, pipeline.md §9: fine patterns blur first,
+/// water **diffuses** the pattern (pure diffusion, docs/pipeline.md §9: fine patterns blur first,
 /// τ = s²/(8π²D)). γ > 0 slows both where more chitosan-cellulose was deposited, in the spirit
 /// of the paper's viscosity falloff (§3.2: denser regions dissociate slower). The fade changes
 /// m by e^{−2λ·dt} and leaves m̃ unchanged (m̃ ignores contrast); the blur changes both.

@@ -1,4 +1,4 @@
-//! The dissociation metric (paper §3.1, pipeline.md §9): m = ∫|∇g|² dA on photographs, its
+//! The dissociation metric (paper §3.1, docs/pipeline.md §9): m = ∫|∇g|² dA on photographs, its
 //! time series, synthetic depositions to test it on, and the calibration that turns a wanted
 //! dissociation time back into the material density the pipeline prints.
 //!

@@ -24,7 +24,7 @@ pub enum Roi {
     Polygon(TargetShape),
     /// The sample outline eroded by `margin_mm` (≥ 0): pixel centres inside the outline at
     /// least `margin_mm` from its boundary (holes included). The outline itself dominates m on
-    /// sparse grids (pipeline.md §9), so measure a margin inside it.
+    /// sparse grids (docs/pipeline.md §9), so measure a margin inside it.
     ErodedOutline { outline: TargetShape, margin_mm: f64 },
 }
 

@@ -16,12 +16,12 @@
 //! blur only while the pattern's harmonics die: a periodic pattern of spacing s blurred far
 //! enough keeps m̃ ≈ (2π/s)², the square of its fundamental, however faint it gets. m follows
 //! the loss of contrast and the blur together but needs photos of equal exposure. Both are
-//! available ([`Quantity`]); m̃ is the default as issue 6 asks.
+//! available ([`Quantity`]); m̃ is the default.
 //!
 //! Times are seconds; the paper's two photos are [`PAPER_T1_S`] = 0 and [`PAPER_T2_S`] =
 //! 2 d 18 h 18 min = 238 680 s.
 //!
-//! The pure-diffusion reference (pipeline.md §9): a sinusoidal pattern of spacing s under
+//! The pure-diffusion reference (docs/pipeline.md §9): a sinusoidal pattern of spacing s under
 //! ∂g/∂t = D Δg loses m as e^{−2Dk²t} with k = 2π/s, i.e. with time constant
 //! τ = s²/(8π²D) ([`diffusion_time_constant_s`]); finer patterns blur away first.
 

@@ -1,4 +1,4 @@
-//! Stage 8 — the toolpath (pipeline.md §8): the tour as a layered, printable path in mm.
+//! Stage 8 — the toolpath (docs/pipeline.md §8): the tour as a layered, printable path in mm.
 //!
 //! # What [`toolpath`] builds
 //! 1. **Pattern.** Each closed circuit of the [`Tour`] becomes one closed polyline through the

@@ -1,4 +1,4 @@
-//! Stage 7 — the tour (pipeline.md §7): one continuous closed walk over every edge of a
+//! Stage 7 — the tour (docs/pipeline.md §7): one continuous closed walk over every edge of a
 //! [`PatternGraph`], chosen to turn as little as possible.
 //!
 //! # Transition systems

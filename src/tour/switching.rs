@@ -57,7 +57,7 @@
 //! a spanning tree of the loop graph: k − 1 joins, one curve.
 //!
 //! ## Why it is the cheapest non-crossing circuit (graphs of degree 2 and 4)
-//! pipeline.md §7's medial-graph view: colour the faces black and white; at each 4-valent
+//! docs/pipeline.md §7's medial-graph view: colour the faces black and white; at each 4-valent
 //! vertex one smoothing connects the two black corners (vertex in A), the other does not; the
 //! curve count is 2k(A) + |A| − |V_black| and one circuit ⇔ A is a spanning tree of the black
 //! faces' graph. Each switch changes the curve count by ±1, so any single circuit reached from
