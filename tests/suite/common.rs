@@ -1,4 +1,4 @@
-//! Test fixtures shared by the integration tests (each test file includes this with `mod common;`).
+//! Test fixtures shared by the integration tests.
 
 use decayfab::graph::PatternGraph;
 use decayfab::DVec2;

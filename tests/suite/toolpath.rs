@@ -6,8 +6,7 @@ use decayfab::shape::{ring_length, TargetShape};
 use decayfab::toolpath::{toolpath, ExtraPass, SegmentKind, Toolpath, ToolpathOptions, DEFAULT_SPEED_MM_S};
 use decayfab::tour::{tour, Tour, TourOptions};
 use decayfab::{DVec2, Error, Progress};
-mod common;
-use common::grid_medial;
+use crate::common::grid_medial;
 
 fn union(a: &PatternGraph, b: &PatternGraph) -> PatternGraph {
     let n = a.vertex_count() as u32;

@@ -46,7 +46,7 @@ fn header_is_up_to_date() {
             + 1;
         panic!(
             "include/decayfab.h differs from what cbindgen generates from src/capi/ (first difference at line {line}); \
-             regenerate it with `DECAYFAB_BLESS=1 cargo test --test c_header` and commit it"
+             regenerate it with `DECAYFAB_BLESS=1 cargo test --test suite c_header` and commit it"
         );
     }
 }

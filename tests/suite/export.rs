@@ -9,8 +9,7 @@ use decayfab::shape::TargetShape;
 use decayfab::toolpath::{toolpath, ExtraPass, SegmentKind, Toolpath, ToolpathOptions};
 use decayfab::tour::{tour, Tour, TourOptions};
 use decayfab::{DVec2, Error, Progress};
-mod common;
-use common::grid_medial;
+use crate::common::grid_medial;
 
 /// Two components (so there is travel), a bbox pass, two layers, smoothing and resampling.
 fn sample() -> (Toolpath, Tour) {
