@@ -25,7 +25,13 @@ fn generate() -> String {
         .expect("cbindgen generates the header");
     let mut out = Vec::new();
     bindings.write(&mut out);
-    String::from_utf8(out).expect("header is UTF-8")
+    // cbindgen writes C++ comments after its extern "C" guards whatever the documentation
+    // style; the header is C89-clean (cbindgen.toml), so they become C comments.
+    String::from_utf8(out)
+        .expect("header is UTF-8")
+        .replace("#endif // __cplusplus", "#endif /* __cplusplus */")
+        .replace("}  // extern \"C\"", "}  /* extern \"C\" */")
+        .replace("#endif  // __cplusplus", "#endif  /* __cplusplus */")
 }
 
 #[test]
@@ -76,7 +82,8 @@ fn every_exported_function_is_documented_and_prefixed() {
         }
         let name = l.split('(').next().unwrap().split_whitespace().last().unwrap().trim_start_matches('*');
         assert!(name.starts_with("decayfab_"), "exported function `{name}` lacks the decayfab_ prefix");
-        assert!(i > 0 && lines[i - 1].trim_start().starts_with("//"), "`{name}` has no documentation comment");
+        let above = if i > 0 { lines[i - 1].trim() } else { "" };
+        assert!(above.starts_with("//") || above == "*/", "`{name}` has no documentation comment");
         functions += 1;
     }
     assert!(functions > 20, "only {functions} functions found: the header parse is wrong");

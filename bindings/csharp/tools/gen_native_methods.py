@@ -52,10 +52,6 @@ def split_type(c_type):
 class Gen(HeaderModel):
     def __init__(self, text):
         HeaderModel.__init__(self, text)
-        # Each function's doc comment (the // block right above its declaration).
-        self.docs = {
-            name: doc for doc, name in re.findall(r"((?:^[ \t]*//[^\n]*\n)+)[\w \*]*?\b(decayfab_\w+)\(", text, flags=re.M)
-        }
 
     def field_type(self, c_type):
         _w, stars, base, _c = split_type(c_type)
@@ -107,7 +103,7 @@ class Gen(HeaderModel):
         for m in re.finditer(r"([A-Za-z_][\w \*]*?)\s*\b(decayfab_\w+)\(([^)]*)\);", body, flags=re.S):
             ret, name, params = m.groups()
             # A doc comment saying "as `double[4]`" marks the double outputs fixed arrays.
-            fixed_array = {t for t in re.findall(r"`(\w+)\[\d+\]`", self.docs.get(name, "")) if t in SCALARS}
+            fixed_array = {t for t in re.findall(r"`(\w+)\[\d+\]`", "\n".join(self.docs.get(name, []))) if t in SCALARS}
             params = " ".join(params.split())
             ps = []
             if params and params != "void":

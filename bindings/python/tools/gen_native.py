@@ -48,7 +48,6 @@ def callback_name(c_name):
 
 class Parser(HeaderModel):
     def __init__(self, text):
-        self.raw = text
         HeaderModel.__init__(self, text)
         self.callback_names = {n for _r, n, _p in self.callbacks}
 
@@ -115,15 +114,8 @@ class Parser(HeaderModel):
         return out
 
     def comment_of(self, name):
-        """The // comment lines right above `#define name`, joined."""
-        lines = self.raw.split("\n")
-        for i, line in enumerate(lines):
-            if re.match(r"#define\s+{}\s".format(name), line):
-                j = i
-                while j > 0 and lines[j - 1].startswith("//"):
-                    j -= 1
-                return [l[2:].strip() for l in lines[j:i]]
-        return []
+        """The documentation comment lines right above `#define name`."""
+        return [line.strip() for line in self.docs.get(name, [])]
 
 
 def declarations(p):
