@@ -6,9 +6,12 @@
         with decayfab.Material(rho, s_min=1.5, s_max=6.0) as material:
             print(material.total_length(shape))
 
-The library is found through $DECAYFAB_LIBRARY (full path), this package's folder, or the
-source tree's target/release and target/debug (see _loader). Failures raise subclasses of
-:class:`DecayfabError` carrying the library's message.
+The library is the one bundled in this package (the wheel), else $DECAYFAB_LIBRARY (an
+absolute path), else the system's search for the versioned name; never a path relative to the
+working directory (see _loader). Failures raise subclasses of :class:`DecayfabError` carrying
+the library's message. Every stage is here too: dither, triangulate, delaunay, align,
+quadrangulate (mesh.py), Field (field.py), Graph, tour, toolpath (toolpath.py); Rhino geometry
+and .3dm files are in decayfab.rhino (needs rhino3dm, or Rhino itself).
 """
 
 from . import _native, constants
@@ -27,10 +30,13 @@ from .errors import (
     NullArgumentError,
     OutOfRangeError,
 )
+from .field import Field
 from .mapping import Map, Material
+from .mesh import Mesh, PointSet, align, delaunay, dither, quadrangulate, triangulate
 from .metric import Calibration, GreyImage, decay_fit, decay_series_csv, measure, write_decay_plot
-from .pipeline import Field, PipelineResult, Sample, pipeline_options, run_pipeline
+from .pipeline import PipelineResult, Sample, pipeline_options, run_pipeline
 from .shape import Shape
+from .toolpath import Graph, Segment, Toolpath, Tour, toolpath, tour
 
 #: The version of these bindings (that of the header they were written for).
 __version__ = "{}.{}.{}".format(*HEADER_VERSION)
@@ -67,6 +73,19 @@ __all__ = [
     "pipeline_options",
     "run_pipeline",
     "version_string",
+    "Graph",
+    "Mesh",
+    "PointSet",
+    "Segment",
+    "Toolpath",
+    "Tour",
+    "align",
+    "delaunay",
+    "dither",
+    "quadrangulate",
+    "toolpath",
+    "tour",
+    "triangulate",
 ]
 
 

@@ -13,13 +13,16 @@ tests/test_declarations.py checks them against the header independently).
 """
 
 import ctypes
+import os
 from ctypes import c_int32, c_size_t, c_uint32
 
 from . import _loader
 from .errors import error_for
 
-# The include/decayfab.h this binding was written for (DECAYFAB_VERSION_*; checked by the tests).
-HEADER_VERSION = (0, 1, 0)
+from . import constants
+
+# The include/decayfab.h this binding was written for (its DECAYFAB_VERSION_* macros).
+HEADER_VERSION = (constants.DECAYFAB_VERSION_MAJOR, constants.DECAYFAB_VERSION_MINOR, constants.DECAYFAB_VERSION_PATCH)
 
 # Structs, callback types and FUNCTIONS, generated from the header by tools/gen_native.py.
 from ._declarations import *  # noqa: E402,F401,F403
@@ -83,9 +86,9 @@ def _declare(lib, path):
     return version
 
 
-#: Where the library was loaded from.
-library_path = _loader.find_library()
 #: The library, every function declared.
-lib = _loader.open_library(library_path)
+_found, lib = _loader.find_library()
+#: Where the library was loaded from (the file the system search found, where it can tell).
+library_path = _found if os.path.isabs(_found) else (_loader.loaded_file(lib) or _found)
 #: The library's (major, minor, patch).
 library_version = _declare(lib, library_path)

@@ -186,7 +186,7 @@ class ProgressCallback:
 def _pending_error(callbacks):
     error = None
     for cb in callbacks:
-        if isinstance(cb, (DensityCallback, ProgressCallback)):
+        if callable(getattr(cb, "take_error", None)):  # DensityCallback, ProgressCallback, stress...
             e = cb.take_error()
             error = error or e
     return error
@@ -296,3 +296,86 @@ def path_bytes(path):
     """A path (str, bytes or os.PathLike) as the UTF-8 bytes the C API takes."""
     p = os.fspath(path)
     return p if isinstance(p, bytes) else p.encode("utf-8")
+
+
+# ---------------------------------------------------------------------------------------------
+# Arrays out of the library (copied into Python objects; the C memory stays the handle's)
+
+
+def rows(flat, width, numpy=None, dtype="float64"):
+    """A flat sequence as rows of ``width``: a numpy array (n, width) when ``numpy`` (default:
+    when numpy is installed), else a list of tuples (``width`` 1: a flat list)."""
+    np = numpy_module() if numpy is not False else None
+    if numpy and np is None:
+        raise RuntimeError("numpy is not installed")
+    if np is not None:
+        a = np.array(flat, dtype=dtype)
+        return a if width == 1 else a.reshape(-1, width)
+    values = list(flat)
+    if width == 1:
+        return values
+    return [tuple(values[i : i + width]) for i in range(0, len(values), width)]
+
+
+def borrowed(function, handle, ctype, width=1, numpy=None, extra=()):
+    """Calls an accessor ``function(handle, *extra, const T **out, size_t *out_count)`` and copies
+    the ``width * count`` values out (see :func:`rows`)."""
+    pointer = ctypes.POINTER(ctype)()
+    count = ctypes.c_size_t(0)
+    function(handle, *extra, ctypes.byref(pointer), ctypes.byref(count))
+    n = width * count.value
+    flat = pointer[:n] if n else []
+    return rows(flat, width, numpy, _DTYPES.get(ctype, "float64"))
+
+
+_DTYPES = {c_double: "float64", c_int32: "int32", ctypes.c_uint32: "uint32", ctypes.c_uint64: "uint64", ctypes.c_size_t: "uint64"}
+
+
+def copied(function, arguments, ctype, width=1, numpy=None):
+    """Runs a caller-buffer function ``function(*arguments, T *buffer, size_t capacity, size_t
+    *out_len)`` twice (size, then values) and returns the values as :func:`rows` of ``width``."""
+    from .errors import BufferTooSmallError
+
+    length = ctypes.c_size_t(0)
+    try:
+        function(*arguments, None, 0, ctypes.byref(length))
+    except BufferTooSmallError:
+        pass
+    buffer = (ctype * max(1, length.value))()
+    function(*arguments, buffer, length.value, ctypes.byref(length))
+    return rows(buffer[: length.value], width, numpy, _DTYPES.get(ctype, "float64"))
+
+
+def struct_at(function, handle, cls):
+    """Calls ``function(handle, const S **out)`` and returns a copy of the struct as a dict."""
+    pointer = ctypes.POINTER(cls)()
+    function(handle, ctypes.byref(pointer))
+    return struct_dict(pointer.contents)
+
+
+def filled(function, handle, cls, *extra):
+    """Calls ``function(handle, *extra, S *out)`` with ``struct_size`` set; returns a dict."""
+    value = cls()
+    if any(f == "struct_size" for f, _t in cls._fields_):
+        value.struct_size = ctypes.sizeof(cls)
+    function(handle, *extra, ctypes.byref(value))
+    return struct_dict(value)
+
+
+def writable_doubles(buffer, argument):
+    """A ``double *`` into a caller's writable buffer (numpy array, ``array('d')``, bytearray,
+    memoryview...) without copying, and its capacity in doubles."""
+    try:
+        view = memoryview(buffer)
+    except TypeError:
+        raise TypeError("{}: expected a writable buffer of doubles (numpy array, array('d')...), got {!r}".format(argument, type(buffer).__name__)) from None
+    if view.readonly:
+        raise TypeError("{}: the buffer is read-only".format(argument))
+    if not view.c_contiguous:
+        raise ValueError("{}: the buffer must be C-contiguous".format(argument))
+    if view.format not in ("d", "<d", "=d", "@d", "B", "b", "c"):
+        raise TypeError("{}: expected doubles (format 'd'), got format {!r}".format(argument, view.format))
+    capacity = view.nbytes // 8
+    if capacity == 0:
+        return None, 0
+    return (c_double * capacity).from_buffer(view.cast("B") if view.format != "B" else view), capacity

@@ -13,8 +13,11 @@ from ctypes import byref, c_char_p, c_double, c_size_t, c_uint32, c_void_p
 from . import _native
 from ._util import Handle, ProgressCallback, call_checked, default_options, handle_of, numpy_module, path_bytes, set_fields, struct_dict
 from .errors import BufferTooSmallError
+from .field import Field
 from .mapping import Map, Material
+from .mesh import Mesh, PointSet
 from .shape import Shape
+from .toolpath import Graph, Tour, Toolpath
 
 _lib = _native.lib
 
@@ -63,34 +66,15 @@ def _gcode_options(**overrides):
     return default_options(_native.GcodeOptions, _lib.decayfab_gcode_options_default, overrides, "gcode options")
 
 
-class Field(Handle):
-    """A direction field (a cross at every point; opaque, immutable)."""
-
-    _free_name = "decayfab_field_free"
-
-    @classmethod
-    def constant(cls, angle_deg=0.0):
-        return cls._create(_lib.decayfab_field_new_constant, float(angle_deg))
-
-    @classmethod
-    def radial(cls, center):
-        return cls._create(_lib.decayfab_field_new_radial, float(center[0]), float(center[1]))
-
-    @classmethod
-    def tangential(cls, center):
-        return cls._create(_lib.decayfab_field_new_tangential, float(center[0]), float(center[1]))
-
-
-class _Toolpath(Handle):
-    _free_name = "decayfab_toolpath_free"
-
-
-class _Tour(Handle):
-    _free_name = "decayfab_tour_free"
-
-
-class _Mesh(Handle):
-    _free_name = "decayfab_mesh_free"
+_STAGES = {
+    "points": ("decayfab_pipeline_result_points", PointSet),
+    "triangle_mesh": ("decayfab_pipeline_result_triangle_mesh", Mesh),
+    "aligned_mesh": ("decayfab_pipeline_result_aligned_mesh", Mesh),
+    "quad_mesh": ("decayfab_pipeline_result_quad_mesh", Mesh),
+    "graph": ("decayfab_pipeline_result_graph", Graph),
+    "tour": ("decayfab_pipeline_result_tour", Tour),
+    "toolpath": ("decayfab_pipeline_result_toolpath", Toolpath),
+}
 
 
 class PipelineResult(Handle):
@@ -101,8 +85,8 @@ class PipelineResult(Handle):
 
     def _init(self, shape):
         self._shape = shape
-        self._toolpath = _Toolpath._create(_lib.decayfab_pipeline_result_toolpath, self._handle())
-        self._tour = _Tour._create(_lib.decayfab_pipeline_result_tour, self._handle())
+        self._toolpath = Toolpath._create(_lib.decayfab_pipeline_result_toolpath, self._handle(), keep=self._keep)
+        self._tour = Tour._create(_lib.decayfab_pipeline_result_tour, self._handle(), keep=self._keep)
 
     def close(self):
         for h in (getattr(self, "_toolpath", None), getattr(self, "_tour", None)):
@@ -176,28 +160,31 @@ class PipelineResult(Handle):
         _lib.decayfab_toolpath_copy_point_array(tp, c_uint32(kind), values, length.value, byref(length))
         return list(values[: length.value])
 
-    # Quad mesh -----------------------------------------------------------------------------
+    def segments(self, numpy=False):
+        """Every toolpath segment in print order (see :meth:`Toolpath.segments`)."""
+        return self._toolpath.segments(numpy)
+
+    def copy_points_into(self, buffer):
+        """Copies the toolpath points into the caller's buffer (see :meth:`Toolpath.copy_points_into`)."""
+        return self._toolpath.copy_points_into(buffer)
+
+    # Stages ------------------------------------------------------------------------------
+    def stage(self, name):
+        """A new object holding a copy of one stage's output: "points" (:class:`PointSet`),
+        "triangle_mesh", "aligned_mesh", "quad_mesh" (:class:`Mesh`), "graph" (:class:`Graph`),
+        "tour" (:class:`Tour`) or "toolpath" (:class:`Toolpath`). Close it when done."""
+        try:
+            function, cls = _STAGES[name]
+        except KeyError:
+            raise ValueError("name: expected one of {}, got {!r}".format(", ".join(_STAGES), name)) from None
+        return cls._create(getattr(_lib, function), self._handle(), keep=self._keep)
+
     @property
     def quad_mesh(self):
         """The quad-dominant mesh as (vertices, faces): vertices a list of (x, y, z) tuples,
         faces a list of vertex-index tuples (counter-clockwise; 3 or 4 entries)."""
-        with _Mesh._create(_lib.decayfab_pipeline_result_quad_mesh, self._handle()) as mesh:
-            h = mesh._handle()
-            xyz = ctypes.POINTER(c_double)()
-            n = c_size_t(0)
-            _lib.decayfab_mesh_vertices_xyz(h, byref(xyz), byref(n))
-            flat = xyz[: 3 * n.value]
-            vertices = [tuple(flat[i : i + 3]) for i in range(0, len(flat), 3)]
-            offsets_p = ctypes.POINTER(ctypes.c_int32)()
-            indices_p = ctypes.POINTER(ctypes.c_int32)()
-            no = c_size_t(0)
-            ni = c_size_t(0)
-            _lib.decayfab_mesh_face_offsets(h, byref(offsets_p), byref(no))
-            _lib.decayfab_mesh_face_indices(h, byref(indices_p), byref(ni))
-            offsets = offsets_p[: no.value]
-            indices = indices_p[: ni.value]
-            faces = [tuple(indices[offsets[f] : offsets[f + 1]]) for f in range(len(offsets) - 1)]
-        return vertices, faces
+        with self.stage("quad_mesh") as mesh:
+            return mesh.vertices_xyz(numpy=False), mesh.faces
 
     # Exports -------------------------------------------------------------------------------
     def _shape_handle(self, shape):

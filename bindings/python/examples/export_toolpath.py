@@ -15,17 +15,22 @@ pipeline (dithering, triangulation, alignment, quads, pattern graph, tour, toolp
     density.png     the density map over the shape (white = dense)
 and prints the metrics. Progress goes to stderr.
 
-Finds the library like the package does: $DECAYFAB_LIBRARY, the package folder, or the source
-tree's target/release and target/debug.
+Uses the installed decayfab package (pip install decayfab-*.whl) if there is one, else the
+package of the source tree this file sits in; the package finds its library itself (the one
+bundled in the wheel, $DECAYFAB_LIBRARY, or the system search: see decayfab/_loader.py).
 """
 
 import os
 import sys
 
-# Run from the source tree without installing: the package is one folder up.
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-import decayfab  # noqa: E402
+try:
+    import decayfab
+except ImportError as e:
+    if getattr(e, "name", None) != "decayfab":
+        raise  # the package is there but failed to load its library: say so
+    # Run from the source tree without installing: the package is one folder up.
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    import decayfab
 
 
 def progress(fraction):
