@@ -5,7 +5,7 @@ MAIN_DEBIAN_PACKAGES=""
 # Bindings and packaging tests (each script installs its own; test-all installs them all).
 C_TESTS_DEBIAN_PACKAGES="gcc g++ valgrind python3"
 PACKAGING_DEBIAN_PACKAGES="gcc make cmake pkg-config binutils"
-PYTHON_DEBIAN_PACKAGES="python3 python3-numpy"
+PYTHON_DEBIAN_PACKAGES="python3 python3-numpy python3-venv"
 CSHARP_DEBIAN_PACKAGES="mono-mcs mono-runtime"
 CPP_TESTS_DEBIAN_PACKAGES="cmake g++ make libcgal-dev libopenmesh-dev valgrind"
 TEST_DEBIAN_PACKAGES="$C_TESTS_DEBIAN_PACKAGES $PACKAGING_DEBIAN_PACKAGES $PYTHON_DEBIAN_PACKAGES $CSHARP_DEBIAN_PACKAGES $CPP_TESTS_DEBIAN_PACKAGES"

@@ -11,9 +11,10 @@ PYTHON_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 class Syntax(unittest.TestCase):
     def test_python_3_9_grammar(self):
         files = []
-        for folder in ("decayfab", "tests", "examples"):
+        for folder in ("decayfab", "tests", "examples", "rhino", "tools"):
             for root, _dirs, names in os.walk(os.path.join(PYTHON_DIR, folder)):
                 files += [os.path.join(root, n) for n in names if n.endswith(".py")]
+        files.append(os.path.join(PYTHON_DIR, "setup.py"))
         self.assertGreater(len(files), 5)
         for path in files:
             with open(path, encoding="utf-8") as f:
