@@ -685,8 +685,10 @@ namespace Decayfab.Interop
     /// <summary>Every function of include/decayfab.h, in header order.</summary>
     public static class NativeMethods
     {
-        /// <summary>The name every DllImport uses; the loader maps it to the library's full path.</summary>
-        public const string Library = "decayfab";
+        /// <summary>The name every DllImport uses, versioned like the library's file name
+        /// (decayfab-X.Y.dll on Windows) so that plugins bound to two ABI versions in one host never
+        /// resolve each other's; the loader maps it to the library's full path.</summary>
+        public const string Library = "decayfab-0.1";
 
         /// <summary>The header version these declarations were written for (checked at load).</summary>
         public const int HeaderVersionMajor = 0, HeaderVersionMinor = 1, HeaderVersionPatch = 0;
@@ -740,6 +742,10 @@ namespace Decayfab.Interop
 
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_points_copy_xy(IntPtr points, [Out] double[] buffer, UIntPtr capacity, out UIntPtr out_len);
+
+        /// <summary>decayfab_points_copy_xy into caller memory (pinned, or native).</summary>
+        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
+        public static extern int decayfab_points_copy_xy(IntPtr points, IntPtr buffer, UIntPtr capacity, out UIntPtr out_len);
 
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_points_dither_report(IntPtr points, out IntPtr out_report);
@@ -867,14 +873,26 @@ namespace Decayfab.Interop
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_graph_copy_positions(IntPtr graph, [Out] double[] xy, UIntPtr capacity, out UIntPtr out_len);
 
+        /// <summary>decayfab_graph_copy_positions into caller memory (pinned, or native).</summary>
+        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
+        public static extern int decayfab_graph_copy_positions(IntPtr graph, IntPtr xy, UIntPtr capacity, out UIntPtr out_len);
+
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_graph_edges(IntPtr graph, out IntPtr out_edges, out UIntPtr out_count);
 
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_graph_copy_edges(IntPtr graph, [Out] uint[] edges, UIntPtr capacity, out UIntPtr out_len);
 
+        /// <summary>decayfab_graph_copy_edges into caller memory (pinned, or native).</summary>
+        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
+        public static extern int decayfab_graph_copy_edges(IntPtr graph, IntPtr edges, UIntPtr capacity, out UIntPtr out_len);
+
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_graph_degree_histogram(IntPtr graph, [Out] UIntPtr[] histogram, UIntPtr capacity, out UIntPtr out_len);
+
+        /// <summary>decayfab_graph_degree_histogram into caller memory (pinned, or native).</summary>
+        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
+        public static extern int decayfab_graph_degree_histogram(IntPtr graph, IntPtr histogram, UIntPtr capacity, out UIntPtr out_len);
 
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_graph_validate(IntPtr graph, ref decayfab_graph_report out_report);
@@ -972,11 +990,19 @@ namespace Decayfab.Interop
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_mesh_copy_vertices_xyz(IntPtr mesh, [Out] double[] buffer, UIntPtr capacity, out UIntPtr out_len);
 
+        /// <summary>decayfab_mesh_copy_vertices_xyz into caller memory (pinned, or native).</summary>
+        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
+        public static extern int decayfab_mesh_copy_vertices_xyz(IntPtr mesh, IntPtr buffer, UIntPtr capacity, out UIntPtr out_len);
+
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_mesh_faces4(IntPtr mesh, out IntPtr out_faces, out UIntPtr out_count);
 
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_mesh_copy_faces4(IntPtr mesh, [Out] int[] buffer, UIntPtr capacity, out UIntPtr out_len);
+
+        /// <summary>decayfab_mesh_copy_faces4 into caller memory (pinned, or native).</summary>
+        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
+        public static extern int decayfab_mesh_copy_faces4(IntPtr mesh, IntPtr buffer, UIntPtr capacity, out UIntPtr out_len);
 
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_mesh_face_offsets(IntPtr mesh, out IntPtr out_offsets, out UIntPtr out_count);
@@ -987,8 +1013,16 @@ namespace Decayfab.Interop
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_mesh_copy_edges(IntPtr mesh, [Out] int[] buffer, UIntPtr capacity, out UIntPtr out_len);
 
+        /// <summary>decayfab_mesh_copy_edges into caller memory (pinned, or native).</summary>
+        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
+        public static extern int decayfab_mesh_copy_edges(IntPtr mesh, IntPtr buffer, UIntPtr capacity, out UIntPtr out_len);
+
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_mesh_face_degree_histogram(IntPtr mesh, [Out] UIntPtr[] buffer, UIntPtr capacity, out UIntPtr out_len);
+
+        /// <summary>decayfab_mesh_face_degree_histogram into caller memory (pinned, or native).</summary>
+        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
+        public static extern int decayfab_mesh_face_degree_histogram(IntPtr mesh, IntPtr buffer, UIntPtr capacity, out UIntPtr out_len);
 
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_mesh_validate(IntPtr mesh, out IntPtr out_report);
@@ -1239,11 +1273,19 @@ namespace Decayfab.Interop
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_toolpath_copy_points(IntPtr toolpath, [Out] double[] xyz, UIntPtr capacity, out UIntPtr out_len);
 
+        /// <summary>decayfab_toolpath_copy_points into caller memory (pinned, or native).</summary>
+        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
+        public static extern int decayfab_toolpath_copy_points(IntPtr toolpath, IntPtr xyz, UIntPtr capacity, out UIntPtr out_len);
+
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_toolpath_point_array(IntPtr toolpath, uint array, out IntPtr out_values, out UIntPtr out_count);
 
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_toolpath_copy_point_array(IntPtr toolpath, uint array, [Out] int[] values, UIntPtr capacity, out UIntPtr out_len);
+
+        /// <summary>decayfab_toolpath_copy_point_array into caller memory (pinned, or native).</summary>
+        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
+        public static extern int decayfab_toolpath_copy_point_array(IntPtr toolpath, uint array, IntPtr values, UIntPtr capacity, out UIntPtr out_len);
 
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_toolpath_metrics_get(IntPtr toolpath, ref decayfab_toolpath_metrics out_metrics);
@@ -1278,8 +1320,16 @@ namespace Decayfab.Interop
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_tour_copy_vertices(IntPtr tour, [Out] uint[] vertices, UIntPtr capacity, out UIntPtr out_len);
 
+        /// <summary>decayfab_tour_copy_vertices into caller memory (pinned, or native).</summary>
+        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
+        public static extern int decayfab_tour_copy_vertices(IntPtr tour, IntPtr vertices, UIntPtr capacity, out UIntPtr out_len);
+
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_tour_copy_steps(IntPtr tour, [Out] uint[] edges, [Out] uint[] forward, UIntPtr capacity, out UIntPtr out_len);
+
+        /// <summary>decayfab_tour_copy_steps into caller memory (pinned, or native).</summary>
+        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
+        public static extern int decayfab_tour_copy_steps(IntPtr tour, IntPtr edges, IntPtr forward, UIntPtr capacity, out UIntPtr out_len);
 
         [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]
         public static extern int decayfab_triangulation_options_default(out decayfab_triangulation_options options);

@@ -1,5 +1,5 @@
-// The whole pipeline (decayfab_pipeline_run), its result with the toolpath exports, direction
-// fields and the paper's embedded samples (decayfab_sample_*).
+// The whole pipeline (decayfab_pipeline_run), its result with every stage's output and the
+// toolpath exports, and the paper's embedded samples (decayfab_sample_*).
 using System;
 using System.Runtime.CompilerServices;
 using System.Runtime.InteropServices;
@@ -7,22 +7,6 @@ using Decayfab.Interop;
 
 namespace Decayfab
 {
-    /// <summary>A direction field: a cross (defined modulo 90°) at every point of the plane.</summary>
-    public sealed class Field : IDisposable
-    {
-        internal readonly FieldHandle Handle;
-
-        internal Field(FieldHandle handle) { Handle = handle; }
-
-        /// <summary>The same cross everywhere, <paramref name="angleDeg"/> from +x.</summary>
-        public static Field Constant(double angleDeg)
-        {
-            return new Field(DecayfabHandle.Create<FieldHandle>((out IntPtr p) => NativeMethods.decayfab_field_new_constant(angleDeg, out p)));
-        }
-
-        public void Dispose() { Handle.Dispose(); }
-    }
-
     /// <summary>Runs decayfab_pipeline_run.</summary>
     public static class Pipeline
     {
@@ -129,6 +113,35 @@ namespace Decayfab
                 using (var h = toolpath.Borrow()) Errors.Check(NativeMethods.decayfab_toolpath_metrics_get(h.Ptr, ref m));
                 return m;
             }
+        }
+
+        delegate int StageFn(IntPtr result, out IntPtr created);
+
+        T Stage<T>(StageFn fn) where T : DecayfabHandle, new()
+        {
+            using (var h = Handle.Borrow())
+            {
+                var p = h.Ptr;
+                return DecayfabHandle.Create<T>((out IntPtr created) => fn(p, out created), Handle.Keep);
+            }
+        }
+
+        // Each stage's output as a new object holding a copy (dispose it).
+        public PointSet Points() { return new PointSet(Stage<PointsHandle>(NativeMethods.decayfab_pipeline_result_points)); }
+        public Mesh TriangleMesh() { return new Mesh(Stage<MeshHandle>(NativeMethods.decayfab_pipeline_result_triangle_mesh)); }
+        public Mesh AlignedMesh() { return new Mesh(Stage<MeshHandle>(NativeMethods.decayfab_pipeline_result_aligned_mesh)); }
+        public Mesh QuadMesh() { return new Mesh(Stage<MeshHandle>(NativeMethods.decayfab_pipeline_result_quad_mesh)); }
+        public Graph Graph() { return new Graph(Stage<GraphHandle>(NativeMethods.decayfab_pipeline_result_graph)); }
+        public Tour Tour() { return new Tour(Stage<TourHandle>(NativeMethods.decayfab_pipeline_result_tour)); }
+        public Toolpath Toolpath() { return new Toolpath(Stage<ToolpathHandle>(NativeMethods.decayfab_pipeline_result_toolpath)); }
+
+        /// <summary>Every toolpath segment in print order.</summary>
+        public Segment[] Segments() { return new Toolpath(toolpath).Segments(); }
+
+        /// <summary>Copies the toolpath points into caller memory (see Toolpath.CopyPointsTo).</summary>
+        public int CopyPointsTo<T>(T[] destination, int startIndex = 0) where T : struct
+        {
+            return new Toolpath(toolpath).CopyPointsTo(destination, startIndex);
         }
 
         /// <summary>The toolpath points as double[3 * n] (x, y, z mm; RhinoCommon Point3d layout).</summary>

@@ -48,6 +48,12 @@ static class Tests
         new KeyValuePair<string, Action>("metric: sinusoid closed form, blur law, pixels", MetricClosedForms),
         new KeyValuePair<string, Action>("metric: decay fit and the calibration round trip", DecayAndCalibration),
         new KeyValuePair<string, Action>("pipeline: a managed density function runs on the calling thread", PipelineManagedDensity),
+        new KeyValuePair<string, Action>("loader: an assembly loaded from memory, relative paths refused", LoaderEdges),
+        new KeyValuePair<string, Action>("stages: dither, triangulate, align, quadrangulate, graph, tour, toolpath", StageChain),
+        new KeyValuePair<string, Action>("stages: host meshes, Delaunay, host graphs, dual graph", HostMeshesAndGraphs),
+        new KeyValuePair<string, Action>("stages: every field source", FieldSources),
+        new KeyValuePair<string, Action>("toolpath: zero-copy into double[], Point3d[] and Span<double>", ZeroCopy),
+        new KeyValuePair<string, Action>("pipeline: every stage's output of a run", PipelineStages),
     };
 
     static int Main(string[] args)
@@ -663,6 +669,291 @@ static class Tests
                 finally { File.Delete(path); }
                 Check(result.ReportJson().Contains("\"pipeline\""), "report JSON");
             }
+        }
+    }
+
+    /// <summary>RhinoCommon's Point3d layout (three doubles, 24 bytes), without RhinoCommon.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    struct Point3d
+    {
+        public double X, Y, Z;
+    }
+
+    static void LoaderEdges()
+    {
+        var fromMemory = NativeLibraryLoader.Candidates(null, null, "", "/app/");
+        Check(fromMemory.Count == 2 * NativeLibraryLoader.LibraryFileNames().Length && fromMemory.All(c => c.Value.StartsWith("application folder")),
+            "an assembly loaded from memory (empty Location) searches the application folder only");
+        var rid = NativeLibraryLoader.RuntimeIdentifier();
+        Check(fromMemory.Any(c => c.Key == Path.Combine("/app/", "runtimes/" + rid + "/native/" + NativeLibraryLoader.LibraryFileNames()[0])),
+            "and its NuGet layout runtimes/" + rid + "/native");
+        var plugin = NativeLibraryLoader.Candidates(null, null, "/plugins/x/Decayfab.dll", "/app/");
+        Check(plugin[0].Key == Path.Combine("/plugins/x", NativeLibraryLoader.LibraryFileNames()[0]) && plugin[0].Value == "assembly folder",
+            "the assembly folder first");
+        Check(NativeLibraryLoader.LibraryFileNames()[0] == "libdecayfab.so." + NativeMethods.HeaderVersionMajor + "." + NativeMethods.HeaderVersionMinor,
+            "the versioned name first");
+        Check(NativeMethods.Library == "decayfab-" + NativeMethods.HeaderVersionMajor + "." + NativeMethods.HeaderVersionMinor, "versioned DllImport name");
+        Library.Initialize();
+        var expected = Environment.GetEnvironmentVariable("DECAYFAB_EXPECT_BINDING");
+        Check(NativeLibraryLoader.Binding == (string.IsNullOrEmpty(expected) ? "mono" : expected), "binding " + NativeLibraryLoader.Binding);
+        Throws<DecayfabLoadException>(() => Library.Initialize("relative/libdecayfab.so"), "already loaded");
+    }
+
+    static void StageChain()
+    {
+        using (var shape = Shape.FromRings(new double[] { 0, 0, 60, 0, 60, 60, 0, 60 }, new double[] { 25, 25, 25, 35, 35, 35, 35, 25 }))
+        using (var rho = DensityMap.Point(30, 30, radiusMm: 30, floor: 0.2))
+        using (var material = new Material(rho, 1.5, 4.0))
+        using (var field = Field.Constant(10))
+        using (var f45 = field.Rotated(45))
+        {
+            var o = Options.Dither();
+            o.seed = 7;
+            var fractions = new List<double>();
+            using (var points = Stages.Dither(shape, material, o, f => { fractions.Add(f); return true; }))
+            using (var again = Stages.Dither(shape, material, o))
+            {
+                var xy = points.Xy();
+                Check(xy.Length == 2 * points.Count && points.Count > 100, "points " + points.Count);
+                Check(xy.SequenceEqual(again.Xy()), "same seed, same points");
+                Check(shape.Contains(xy).All(b => b), "every point inside the shape");
+                Check(points.DitherReport.achieved_count.ToUInt64() == (ulong)points.Count, "dither report");
+                Check(fractions.Count > 0, "dither progress");
+                var spacing = points.TargetSpacing(new double[] { 30, 20, 2, 2 });
+                Check(spacing[0] < spacing[1], "denser near the source");
+                var t = Options.Triangulation();
+                t.even_boundary = 1;
+                using (var triangles = Stages.Triangulate(shape, points, null, t))
+                using (var aligned = Stages.Align(triangles, shape, f45))
+                using (var quads = Stages.Quadrangulate(aligned, f45))
+                using (var graph = Graph.Medial(quads))
+                using (var tour = Stages.Tour(graph))
+                {
+                    Check(triangles.Validate().faces.ToUInt64() == (ulong)triangles.FaceCount && triangles.BoundaryLoopCount == 2, "triangle mesh");
+                    Check(triangles.FaceDegreeHistogram()[3] == (ulong)triangles.FaceCount, "all triangles");
+                    var tv = triangles.VerticesXy();
+                    var sv = triangles.SampleVertices();
+                    for (int i = 0; i < sv.Length; i++)
+                        if (sv[i] >= 0) Check(tv[2 * sv[i]] == xy[2 * i] && tv[2 * sv[i] + 1] == xy[2 * i + 1], "sample vertex " + i);
+                    var ar = aligned.AlignReport;
+                    Check(ar.after.mean_deviation_deg < ar.before.mean_deviation_deg, "alignment lowers the deviation");
+                    Check(aligned.AlignHistogram(true).Sum(v => (double)v) == aligned.AlignHistogram(false).Sum(v => (double)v), "histograms count the same edges");
+                    var histogram = quads.FaceDegreeHistogram();
+                    ulong quadCount = histogram.Length > 4 ? histogram[4] : 0;
+                    Check(quadCount > 0 && (ulong)quads.QuadRemovedEdges().Length == quadCount, "one removed diagonal per quad");
+                    Check(quads.QuadReport.quads.ToUInt64() == quadCount, "quad report");
+                    Check((ulong)(quads.FaceCount) + quadCount == (ulong)aligned.FaceCount, "faces merged in pairs");
+                    var faces4 = quads.Faces4();
+                    var offsets = quads.FaceOffsets();
+                    var indices = quads.FaceIndices();
+                    for (int f = 0; f < quads.FaceCount; f++)
+                        for (int k = 0; k < offsets[f + 1] - offsets[f]; k++) Check(faces4[4 * f + k] == indices[offsets[f] + k], "faces4 = CSR");
+                    Check(graph.VertexCount == quads.EdgeCount, "a medial vertex per mesh edge");
+                    var dh = graph.DegreeHistogram();
+                    for (int d = 1; d < dh.Length; d += 2) Check(dh[d] == 0, "no odd degree");
+                    Check(graph.Validate().odd_vertices == 0, "Eulerian");
+                    bool[] forward;
+                    var steps = tour.Steps(out forward);
+                    Check(steps.OrderBy(e => e).SequenceEqual(Enumerable.Range(0, graph.EdgeCount).Select(e => (uint)e)), "every edge once");
+                    var gEdges = graph.Edges();
+                    var vertices = tour.Vertices();
+                    var circuits = tour.CircuitOffsets();
+                    Check(circuits.Length - 1 == (int)tour.Metrics.circuits, "circuits");
+                    for (int c = 0; c + 1 < circuits.Length; c++)
+                        for (uint i = circuits[c]; i < circuits[c + 1]; i++)
+                        {
+                            uint a = gEdges[2 * steps[i] + (forward[i] ? 0 : 1)], b = gEdges[2 * steps[i] + (forward[i] ? 1 : 0)];
+                            Check(vertices[i] == a && (i + 1 < circuits[c + 1] ? vertices[i + 1] : vertices[circuits[c]]) == b, "a connected walk");
+                        }
+                    var to = Options.Toolpath();
+                    to.layers = 3;
+                    to.layer_height_mm = 0.8;
+                    to.extra_pass = Constants.DECAYFAB_EXTRA_PASS_BOUNDING_BOX;
+                    using (var path = Stages.Toolpath(graph, tour, shape, to))
+                    {
+                        var pts = path.Points();
+                        var segments = path.Segments();
+                        Check(segments.Sum(sg => sg.Count) == path.PointCount && pts.Length == 3 * path.PointCount, "segments partition the points");
+                        Check(segments.Select(sg => sg.Layer).Distinct().Count() == 3, "three layers");
+                        Check(segments.Any(sg => sg.Kind == SegmentKind.Pass) && segments.Any(sg => sg.Kind == SegmentKind.Travel), "pass and travel");
+                        Check(segments.All(sg => sg.Extrude == (sg.Kind != SegmentKind.Travel)), "travel does not extrude");
+                        var offs = path.SegmentOffsets();
+                        Check(offs.Length == segments.Length + 1 && offs[offs.Length - 1] == path.PointCount, "segment offsets");
+                        var layers = path.Layers();
+                        var nozzle = path.BuiltWith.nozzle_height_mm;
+                        foreach (var sg in segments.Where(x => x.Kind != SegmentKind.Travel))
+                            for (int i = sg.Start; i < sg.Start + sg.Count; i++)
+                                Check(Math.Abs(pts[3 * i + 2] - (0.8 * layers[i] + nozzle)) < 1e-9, "z of layer " + layers[i]);
+                        Check(path.Metrics.layers == 3 && path.BuiltWith.layers == 3, "metrics and options");
+                        Near(Enumerable.Range(0, 3).Sum(l => path.LayerMetrics(l).pattern_length_mm), path.Metrics.pattern_length_mm, 1e-6, "layer lengths");
+                        ThrowsStatus(Status.OutOfRange, () => path.LayerMetrics(3));
+                        Check(path.CsvText().Split('\n').Count(l => l.Length > 0) == path.PointCount + 1, "CSV rows");
+                        Check(path.GcodeText().Contains("G1 X") && path.JsonText(tour).Contains("\"layers\"") && path.SvgText(shape).Contains("<svg"), "exports");
+                        var dir = Path.Combine(Path.GetTempPath(), "decayfab-cs-" + System.Diagnostics.Process.GetCurrentProcess().Id);
+                        Directory.CreateDirectory(dir);
+                        try
+                        {
+                            quads.WriteObj(Path.Combine(dir, "q.obj"));
+                            using (var back = Mesh.ReadObj(Path.Combine(dir, "q.obj")))
+                                Check(back.FaceIndices().SequenceEqual(quads.FaceIndices()) && back.VerticesXy().SequenceEqual(quads.VerticesXy()), "OBJ round trip");
+                            quads.WriteOff(Path.Combine(dir, "q.off"));
+                            using (var back = Mesh.ReadOff(Path.Combine(dir, "q.off"))) Check(back.FaceCount == quads.FaceCount, "OFF round trip");
+                            quads.WriteSvg(Path.Combine(dir, "q.svg"), shape);
+                            points.WriteSvg(Path.Combine(dir, "p.svg"), shape, 0.3);
+                            path.WriteCsv(Path.Combine(dir, "t.csv"));
+                            path.WriteJson(Path.Combine(dir, "t.json"), tour);
+                            path.WriteSvg(Path.Combine(dir, "t.svg"), shape);
+                            path.WriteGcode(Path.Combine(dir, "t.gcode"));
+                            Check(File.ReadAllText(Path.Combine(dir, "t.gcode")) == path.GcodeText(), "G-code file = text");
+                        }
+                        finally { Directory.Delete(dir, true); }
+                    }
+                }
+            }
+        }
+    }
+
+    static void HostMeshesAndGraphs()
+    {
+        using (var d = Stages.Delaunay(new double[] { 0, 0, 2, 0, 2, 2, 0, 2, 1, 1 }))
+            Check(d.FaceCount == 4 && d.EdgeCount == 8, "Delaunay of a square and its centre");
+        var xy = new double[] { 0, 0, 1, 0, 2, 0, 0, 1, 1, 1, 2, 1, 2, 2 };
+        using (var a = Mesh.FromFaces(xy, new[] { 0, 4, 8, 11 }, new[] { 0, 1, 4, 3, 1, 2, 5, 4, 4, 5, 6 }))
+        using (var b = Mesh.FromFaces4(xy, new[] { 0, 1, 4, 3, 1, 2, 5, 4, 4, 5, 6, 6 }))
+        {
+            Check(a.FaceIndices().SequenceEqual(b.FaceIndices()), "CSR = faces4");
+            Check(a.FaceDegreeHistogram().SequenceEqual(new ulong[] { 0, 0, 0, 1, 2 }), "degree histogram");
+            Check(a.Validate().boundary_loops.ToUInt64() == 1, "one boundary loop");
+            Check(a.Edges().Length == 2 * a.EdgeCount, "edges");
+        }
+        ThrowsStatus(Status.InvalidArgument, () => Mesh.FromFaces(new double[] { 0, 0, 1, 0, 0, 1 }, new[] { 0, 3 }, new[] { 0, 2, 1 }), "face");
+        var gxy = new double[] { 0, 0, 1, 0, 1, 1, -1, 0, -1, -1 };
+        using (var g = Graph.FromEdges(gxy, new uint[] { 0, 1, 1, 2, 2, 0, 0, 3, 3, 4, 4, 0 }))
+        using (var t = Stages.Tour(g))
+        {
+            Check(g.DegreeHistogram().SequenceEqual(new ulong[] { 0, 0, 4, 0, 1 }), "host graph degrees");
+            Check(t.Metrics.jumps == 0 && t.Metrics.edges == 6, "one closed walk");
+        }
+        using (var odd = Graph.FromEdges(new double[] { 0, 0, 1, 0, 0, 1 }, new uint[] { 0, 1, 1, 2 }))
+            ThrowsStatus(Status.InvalidArgument, () => Stages.Tour(odd).Dispose(), "odd");
+        var grid = new double[18];
+        for (int k = 0; k < 9; k++) { grid[2 * k] = k % 3; grid[2 * k + 1] = k / 3; }
+        using (var quads = Mesh.FromFaces4(grid, new[] { 0, 1, 4, 3, 1, 2, 5, 4, 3, 4, 7, 6, 4, 5, 8, 7 }))
+        using (var dual = Graph.Dual(quads))
+        {
+            Check(dual.VertexCount == 4, "a dual vertex per face");
+            Check(dual.Positions()[0] == 0.5 && dual.Positions()[1] == 0.5, "at the face centroid");
+        }
+    }
+
+    static double Mod90(double angleDeg) { return ((angleDeg % 90) + 90) % 90; }
+
+    static void FieldSources()
+    {
+        using (var f = Field.Constant(100)) Near(Mod90(f.Evaluate(new double[] { 3, 4 })[0]), 10, 1e-9, "constant");
+        using (var f = Field.Polyline(new double[] { 0, 0, 10, 0 })) Near(Mod90(f.Evaluate(new double[] { 5, 3 })[0]), 0, 1e-9, "polyline");
+        using (var f = Field.Radial(0, 0))
+        {
+            Near(Mod90(f.Evaluate(new double[] { 1, 1 })[0]), 45, 1e-9, "radial");
+            Check(f.Confidence(new double[] { 0, 0 })[0] == 0, "no direction at the centre");
+        }
+        using (var f = Field.Tangential(0, 0))
+        using (var r = f.Rotated(30))
+            Near(((r.Evaluate(new double[] { 3, 1 })[0] - f.Evaluate(new double[] { 3, 1 })[0]) % 90 + 90) % 90, 30, 1e-9, "rotated");
+        using (var f = Field.FromSamples(new double[] { 0, 0, 10, 0 }, new double[] { 20, 20 })) Near(Mod90(f.Evaluate(new double[] { 5, 5 })[0]), 20, 1e-6, "samples");
+        var stripes = new byte[32 * 32];
+        for (int i = 0; i < stripes.Length; i++) stripes[i] = (byte)((i % 32) / 4 % 2 == 1 ? 255 : 0);
+        using (var f = Field.FromGrayPixels(stripes, 32, 32, 0, 0, 32, 32, 2.0)) Near(Mod90(f.Evaluate(new double[] { 16, 16 })[0]), 0, 1e-6, "image structure");
+        using (var m = DensityMap.Point(0, 0, radiusMm: 50))
+        using (var g = Field.Gradient(m))
+        using (var i = Field.Isoline(m))
+        {
+            Near(Mod90(g.Evaluate(new double[] { 10, 10 })[0]), 45, 1e-3, "gradient");
+            Near(Mod90(i.Evaluate(new double[] { 10, 10 })[0]), 45, 1e-3, "isoline");
+        }
+        using (var f = Field.PrincipalStress((double x, double y, out double sxx, out double syy, out double sxy) => { sxx = 1; syy = 0; sxy = 0; }))
+            Near(Mod90(f.Evaluate(new double[] { 1, 2 })[0]), 0, 1e-9, "principal stress");
+        using (var f = Field.PrincipalStress((double x, double y, out double sxx, out double syy, out double sxy) => { throw new InvalidOperationException("stress model"); }))
+            Throws<InvalidOperationException>(() => f.Evaluate(new double[] { 1, 2 }), "stress model");
+        using (var shape = Shape.Rectangle(0, 0, 40, 40))
+        using (var m = DensityMap.Constant(0.5))
+        using (var mat = new Material(m, 2, 4))
+        using (var pts = Stages.Dither(shape, mat))
+        using (var mesh = Stages.Triangulate(shape, pts))
+        using (var t = Field.Tangential(20, 20))
+        using (var s = Field.Smoothed(mesh, t))
+        {
+            var angles = s.VertexAngles();
+            Check(angles.Length == mesh.VertexCount && angles.All(a => a > -45 - 1e-9 && a <= 45 + 1e-9), "smoothed angles");
+            Check(s.CrossReport.iterations > 0, "solver report");
+            Check(s.Singularities() != null, "singularities");
+            using (var again = Field.MeshAngles(mesh, angles))
+            {
+                var v = mesh.VerticesXy();
+                var at = again.Evaluate(new[] { v[0], v[1] });
+                var off = Mod90(at[0] - angles[0]);
+                Near(Math.Min(off, 90 - off), 0, 1e-6, "mesh angles at a vertex");
+            }
+        }
+    }
+
+    static void ZeroCopy()
+    {
+        using (var sample = Sample.Point())
+        using (var result = sample.Run())
+        using (var path = result.Toolpath())
+        {
+            var reference = path.Points();
+            int n = reference.Length / 3;
+            var asDoubles = new double[3 * n + 6];
+            Check(path.CopyPointsTo(asDoubles, 3) == n, "double[] at an offset");
+            Check(asDoubles.Skip(3).Take(3 * n).SequenceEqual(reference) && asDoubles[0] == 0 && asDoubles[3 * n + 3] == 0, "exact values, nothing outside");
+            var rhino = new Point3d[n];
+            Check(result.CopyPointsTo(rhino) == n, "Point3d[]");
+            for (int i = 0; i < n; i++)
+                Check(rhino[i].X == reference[3 * i] && rhino[i].Y == reference[3 * i + 1] && rhino[i].Z == reference[3 * i + 2], "Point3d " + i);
+#if !DECAYFAB_NO_SPAN
+            var span = new double[3 * n];
+            Check(path.CopyPointsTo(new Span<double>(span)) == n && span.SequenceEqual(reference), "Span<double>");
+#endif
+            var small = new Point3d[n - 1];
+            small[0].X = 7;
+            ThrowsStatus(Status.BufferTooSmall, () => path.CopyPointsTo(small));
+            Check(small[0].X == 7, "a small buffer is untouched");
+            Throws<ArgumentOutOfRangeException>(() => path.CopyPointsTo(asDoubles, asDoubles.Length + 1));
+            Throws<ArgumentException>(() => path.CopyPointsTo(new int[10]), "whole doubles");
+            using (var quads = result.QuadMesh())
+            {
+                var v = new Point3d[quads.VertexCount];
+                Check(quads.CopyVerticesTo(v) == v.Length, "mesh vertices into Point3d[]");
+                var xyz = quads.VerticesXyz();
+                Check(v[v.Length - 1].X == xyz[xyz.Length - 3] && v[v.Length - 1].Z == 0, "mesh vertex values");
+            }
+        }
+    }
+
+    static void PipelineStages()
+    {
+        using (var sample = Sample.Point())
+        using (var result = sample.Run())
+        using (var points = result.Points())
+        using (var tri = result.TriangleMesh())
+        using (var aligned = result.AlignedMesh())
+        using (var quads = result.QuadMesh())
+        using (var graph = result.Graph())
+        using (var tour = result.Tour())
+        using (var path = result.Toolpath())
+        {
+            var m = result.Metrics;
+            Check((ulong)points.Count == m.points, "points");
+            Check((ulong)tri.FaceCount == m.triangles, "triangles");
+            Check(aligned.Validate().faces.ToUInt64() == (ulong)aligned.FaceCount, "aligned mesh valid");
+            bool[] forward;
+            Check((ulong)graph.EdgeCount == m.graph_edges && tour.Steps(out forward).Length == graph.EdgeCount && forward.Length == graph.EdgeCount, "graph and tour");
+            Check(path.Points().SequenceEqual(result.ToolpathPoints()), "the toolpath");
+            Check(result.Segments().Length == path.Segments().Length, "segments");
+            var h = quads.FaceDegreeHistogram();
+            Check(h.Length > 4 && h[4] == m.quads, "quads");
         }
     }
 

@@ -5,6 +5,10 @@ delegate, constant and function, with blittable P/Invoke signatures only.
     python3 bindings/csharp/tools/gen_native_methods.py           rewrite NativeMethods.cs
     python3 bindings/csharp/tools/gen_native_methods.py --check   exit 1 if it is out of date
 
+Caller-buffer functions (a `capacity` parameter) get a second overload taking each output
+buffer as IntPtr, for pinned memory of any element type. The DllImport name is
+"decayfab-<major>.<minor>", the versioned name of the release's DLL.
+
 Parameter rules: handles IntPtr (out IntPtr for `struct x **`, IntPtr[] for arrays of handles);
 `const T *` arrays T[]; `T *` outputs `out T` when named out_*, the function has no
 by-value `count` and its doc comment does not call the output a fixed array like `double[4]`
@@ -171,14 +175,23 @@ class Gen(HeaderModel):
         o += self.constants()
         o += ["    }", "", "    /// <summary>Every function of include/decayfab.h, in header order.</summary>",
               "    public static class NativeMethods", "    {",
-              "        /// <summary>The name every DllImport uses; the loader maps it to the library's full path.</summary>",
-              '        public const string Library = "decayfab";', "",
+              "        /// <summary>The name every DllImport uses, versioned like the library's file name",
+              "        /// (decayfab-X.Y.dll on Windows) so that plugins bound to two ABI versions in one host never",
+              "        /// resolve each other's; the loader maps it to the library's full path.</summary>",
+              '        public const string Library = "decayfab-{}.{}";'.format(*self.version()[:2]), "",
               "        /// <summary>The header version these declarations were written for (checked at load).</summary>",
               "        public const int HeaderVersionMajor = {}, HeaderVersionMinor = {}, HeaderVersionPatch = {};".format(*self.version()),
               "", "        const CallingConvention Cdecl = CallingConvention.Cdecl;"]
         for ret, name, args in self.functions():
             o += ["", "        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]",
                   "        public static extern {} {}({});".format(ret, name, ", ".join(args))]
+            # Caller-buffer functions also take the buffer as a raw pointer: pinned memory of any
+            # layout (a RhinoCommon Point3d[], a Span<double>) is filled without a second copy.
+            if any(a.endswith(" capacity") for a in args) and any(a.startswith("[Out] ") and not a.startswith("[Out] byte[]") for a in args):
+                raw = [("IntPtr " + a.split()[-1]) if a.startswith("[Out] ") else a for a in args]
+                o += ["", "        /// <summary>{} into caller memory (pinned, or native).</summary>".format(name),
+                      "        [DllImport(Library, CallingConvention = Cdecl, ExactSpelling = true)]",
+                      "        public static extern {} {}({});".format(ret, name, ", ".join(raw))]
         o.append(EXTRA.rstrip("\n"))
         o += ["    }", "}", ""]
         return "\n".join(o)
