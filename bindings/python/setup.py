@@ -4,7 +4,7 @@ CPython 3, so the tag is py3-none-<platform>. Everything else is in pyproject.to
 import glob
 import os
 
-from setuptools import setup
+from setuptools import Distribution, setup
 
 try:
     from setuptools.command.bdist_wheel import bdist_wheel
@@ -13,6 +13,13 @@ except ImportError:  # setuptools < 70.1
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 LIBRARY_PATTERNS = ("libdecayfab.so*", "libdecayfab*.dylib", "decayfab*.dll")
+
+
+class BinaryDistribution(Distribution):
+    """A distribution with a native part: its files go to platlib, at the wheel's root."""
+
+    def has_ext_modules(self):
+        return True
 
 
 class PlatformWheel(bdist_wheel):
@@ -34,4 +41,4 @@ class PlatformWheel(bdist_wheel):
         bdist_wheel.run(self)
 
 
-setup(cmdclass={"bdist_wheel": PlatformWheel})
+setup(distclass=BinaryDistribution, cmdclass={"bdist_wheel": PlatformWheel})
