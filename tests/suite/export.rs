@@ -1,5 +1,6 @@
 //! Export tests: SVG, CSV, JSON and G-code of toolpaths over hand-built medial graphs.
 
+use crate::common::grid_medial;
 use decayfab::export::{
     csv::CSV_HEADER, to_csv, to_gcode, to_json, toolpath_svg, write_csv, write_gcode, write_json, write_toolpath_svg, GcodeOptions,
     JsonValue, SvgOptions,
@@ -9,7 +10,6 @@ use decayfab::shape::TargetShape;
 use decayfab::toolpath::{toolpath, ExtraPass, SegmentKind, Toolpath, ToolpathOptions};
 use decayfab::tour::{tour, Tour, TourOptions};
 use decayfab::{DVec2, Error, Progress};
-use crate::common::grid_medial;
 
 /// Two components (so there is travel), a bbox pass, two layers, smoothing and resampling.
 fn sample() -> (Toolpath, Tour) {

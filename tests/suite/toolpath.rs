@@ -1,12 +1,12 @@
 //! Stage 8 tests: the toolpath of tours over hand-built medial graphs of square grids.
 
+use crate::common::grid_medial;
 use decayfab::graph::PatternGraph;
 use decayfab::grid::polyline_length;
 use decayfab::shape::{ring_length, TargetShape};
 use decayfab::toolpath::{toolpath, ExtraPass, SegmentKind, Toolpath, ToolpathOptions, DEFAULT_SPEED_MM_S};
 use decayfab::tour::{tour, Tour, TourOptions};
 use decayfab::{DVec2, Error, Progress};
-use crate::common::grid_medial;
 
 fn union(a: &PatternGraph, b: &PatternGraph) -> PatternGraph {
     let n = a.vertex_count() as u32;
