@@ -153,177 +153,50 @@ impl PolyMesh {
     /// a duplicate directed edge (duplicate face or inconsistent orientation), an edge shared by
     /// more than two faces, a non-manifold vertex, an unused vertex, or a clockwise/degenerate face.
     pub fn from_faces(positions: Vec<DVec2>, faces: &FaceList) -> Result<PolyMesh> {
-        let nv = positions.len();
         for (i, p) in positions.iter().enumerate() {
             crate::error::check_finite(format_args!("positions[{i}].x"), p.x)?;
             crate::error::check_finite(format_args!("positions[{i}].y"), p.y)?;
         }
-        let FaceList { offsets, indices } = faces;
-        if offsets.first() != Some(&0) || *offsets.last().unwrap() as usize != indices.len() {
-            return Err(bad(format!("offsets must start at 0 and end at {} (indices.len())", indices.len())));
-        }
-        let nc = indices.len();
-        if nv >= NONE as usize || 2 * nc > MAX_HALF_EDGES {
-            return Err(Error::out_of_range("faces", nc as f64, 0.0, (MAX_HALF_EDGES / 2) as f64));
-        }
-        let nf = offsets.len() - 1;
-        // corner -> face, validate faces
-        let mut corner_face = vec![0u32; nc];
-        let mut scratch = Vec::new();
-        for f in 0..nf {
-            let (s, e) = (offsets[f] as usize, offsets[f + 1] as usize);
-            if e < s {
-                return Err(bad(format!("offsets decrease at face {f}")));
-            }
-            if e > nc {
-                return Err(bad(format!("offset {e} of face {f} is past the end of indices ({nc})")));
-            }
-            if e - s < 3 {
-                return Err(bad(format!("face {f} has {} vertices; at least 3 needed", e - s)));
-            }
-            for &v in &indices[s..e] {
-                if v as usize >= nv {
-                    return Err(bad(format!("face {f} uses vertex {v}, out of range (#V = {nv})")));
-                }
-            }
-            scratch.clear();
-            scratch.extend_from_slice(&indices[s..e]);
-            if let Some(v) = has_repeat(&mut scratch) {
-                return Err(bad(format!("face {f} visits vertex {v} more than once")));
-            }
-            corner_face[s..e].fill(f as u32);
-        }
-        let next_corner = |c: usize| -> usize {
-            let f = corner_face[c] as usize;
-            if c + 1 == offsets[f + 1] as usize {
-                offsets[f] as usize
-            } else {
-                c + 1
-            }
-        };
-        // CSR of directed corner edges by origin, sorted by destination.
-        let mut start = vec![0u32; nv + 1];
-        for &v in indices.iter() {
-            start[v as usize + 1] += 1;
-        }
-        for v in 0..nv {
-            start[v + 1] += start[v];
-        }
-        let mut fill = start.clone();
-        let mut out = vec![(0u32, 0u32); nc]; // (dest, corner)
-        for c in 0..nc {
-            let a = indices[c] as usize;
-            let b = indices[next_corner(c)];
-            out[fill[a] as usize] = (b, c as u32);
-            fill[a] += 1;
-        }
-        for v in 0..nv {
-            let sl = &mut out[start[v] as usize..start[v + 1] as usize];
-            sl.sort_unstable();
-            if let Some(w) = sl.windows(2).find(|w| w[0].0 == w[1].0) {
-                let b = w[0].0;
-                let (f1, f2) = (corner_face[w[0].1 as usize], corner_face[w[1].1 as usize]);
-                let bs = &out[start[b as usize] as usize..start[b as usize + 1] as usize];
-                let msg = if bs.binary_search_by_key(&(v as u32), |x| x.0).is_ok() {
-                    format!("edge ({v}, {b}) is shared by more than two faces (faces {f1}, {f2}, ...)")
-                } else {
-                    format!("directed edge {v}->{b} appears in faces {f1} and {f2} (duplicate face or inconsistent orientation)")
-                };
-                return Err(bad(msg));
-            }
-        }
-        let find = |a: u32, b: u32| -> Option<u32> {
-            let sl = &out[start[a as usize] as usize..start[a as usize + 1] as usize];
-            sl.binary_search_by_key(&b, |x| x.0).ok().map(|i| sl[i].1)
-        };
-        // Assign edges.
-        let mut corner_he = vec![NONE; nc];
-        let mut he_origin = Vec::with_capacity(2 * nc);
-        let mut he_face = Vec::with_capacity(2 * nc);
-        for c in 0..nc {
-            if corner_he[c] != NONE {
-                continue;
-            }
-            let a = indices[c];
-            let b = indices[next_corner(c)];
-            let h = he_origin.len() as u32;
-            corner_he[c] = h;
-            he_origin.push(a);
-            he_face.push(corner_face[c]);
-            he_origin.push(b);
-            match find(b, a) {
-                Some(t) => {
-                    corner_he[t as usize] = h + 1;
-                    he_face.push(corner_face[t as usize]);
-                }
-                None => he_face.push(NONE),
-            }
-        }
-        let nh = he_origin.len();
-        let mut he_next = vec![NONE; nh];
-        let mut he_prev = vec![NONE; nh];
-        for c in 0..nc {
-            let h = corner_he[c];
-            let n = corner_he[next_corner(c)];
-            he_next[h as usize] = n;
-            he_prev[n as usize] = h;
-        }
-        let mut face_he = vec![NONE; nf];
-        for f in 0..nf {
-            face_he[f] = corner_he[offsets[f] as usize];
-        }
-        // Boundary links by rotating around the destination through interior faces.
-        for h in (1..nh).step_by(2) {
-            if he_face[h] != NONE {
-                continue;
-            }
-            let mut e = (h ^ 1) as u32;
-            let mut steps = 0usize;
-            loop {
-                e = he_prev[e as usize] ^ 1;
-                if he_face[e as usize] == NONE {
-                    break;
-                }
-                steps += 1;
-                if steps > nh {
-                    return Err(Error::Internal("boundary rotation did not terminate".into()));
-                }
-            }
-            if he_prev[e as usize] != NONE {
-                return Err(bad(format!("vertex {} is non-manifold (two boundary fans meet there)", he_origin[e as usize])));
-            }
-            he_next[h] = e;
-            he_prev[e as usize] = h as u32;
-        }
-        let mut vertex_he = vec![NONE; nv];
-        for h in 0..nh {
-            let v = he_origin[h] as usize;
-            if vertex_he[v] == NONE || he_face[h] == NONE {
-                vertex_he[v] = h as u32;
-            }
-        }
+        let nv = positions.len();
+        let corners = Corners::new(faces, nv)?;
+        let directed = DirectedEdges::new(&corners, nv)?;
+        let (corner_he, he_origin, he_face) = corners.half_edges(|a, b| directed.corner(a, b));
+        let (mut he_next, mut he_prev) = corners.face_links(&corner_he, he_origin.len());
+        let face_he: Vec<u32> = (0..corners.faces()).map(|f| corner_he[corners.offsets[f] as usize]).collect();
+        link_boundary_half_edges_checked(&he_origin, &he_face, &mut he_next, &mut he_prev)?;
+        let vertex_he = vertex_half_edges(nv, &he_origin, &he_face);
         if let Some(v) = vertex_he.iter().position(|&h| h == NONE) {
             return Err(bad(format!("vertex {v} is not used by any face")));
         }
         let mesh = PolyMesh { positions, he_origin, he_next, he_prev, he_face, face_he, vertex_he };
-        // Manifold vertices: one rotation covers every outgoing half-edge.
-        let mut out_count = vec![0u32; nv];
-        for &o in &mesh.he_origin {
-            out_count[o as usize] += 1;
-        }
-        for v in 0..nv {
-            let n = mesh.rotation_count(v as u32, out_count[v] as usize + 1);
-            if n != out_count[v] as usize {
-                return Err(bad(format!("vertex {v} is non-manifold (its faces form more than one fan)")));
-            }
-        }
-        for f in 0..nf {
+        mesh.check_manifold_fans()?;
+        for f in 0..mesh.num_faces() {
             if !(mesh.face_orientation(f as u32) > 0.0) {
                 return Err(bad(format!("face {f} is clockwise or degenerate (signed area <= 0)")));
             }
         }
         mesh.debug_validate();
         Ok(mesh)
+    }
+
+    /// Fails unless one rotation around each vertex meets every outgoing half-edge (one fan).
+    fn check_manifold_fans(&self) -> Result<()> {
+        let out_count = self.outgoing_counts();
+        for (v, &n) in out_count.iter().enumerate() {
+            if self.rotation_count(v as u32, n as usize + 1) != n as usize {
+                return Err(bad(format!("vertex {v} is non-manifold (its faces form more than one fan)")));
+            }
+        }
+        Ok(())
+    }
+
+    /// Outgoing half-edges per vertex (#V).
+    fn outgoing_counts(&self) -> Vec<u32> {
+        let mut out_count = vec![0u32; self.positions.len()];
+        for &o in &self.he_origin {
+            out_count[o as usize] += 1;
+        }
+        out_count
     }
 
     /// The mesh [`PolyMesh::from_faces`] builds from CCW triangles `tris`, given their
@@ -371,13 +244,7 @@ impl PolyMesh {
         }
         let face_he: Vec<u32> = (0..nt).map(|t| corner_he[3 * t]).collect();
         link_boundary_half_edges(&he_face, &mut he_next, &mut he_prev);
-        let mut vertex_he = vec![NONE; positions.len()];
-        for h in 0..nh {
-            let v = he_origin[h] as usize;
-            if vertex_he[v] == NONE || he_face[h] == NONE {
-                vertex_he[v] = h as u32;
-            }
-        }
+        let vertex_he = vertex_half_edges(positions.len(), &he_origin, &he_face);
         let mesh = PolyMesh { positions, he_origin, he_next, he_prev, he_face, face_he, vertex_he };
         mesh.debug_validate();
         mesh
@@ -896,13 +763,7 @@ impl PolyMesh {
                 he_prev[b as usize] = a;
             }
         }
-        let mut vertex_he = vec![NONE; self.num_vertices()];
-        for h in 0..n_new {
-            let v = he_origin[h] as usize;
-            if vertex_he[v] == NONE || he_face[h] == NONE {
-                vertex_he[v] = h as u32;
-            }
-        }
+        let vertex_he = vertex_half_edges(self.num_vertices(), &he_origin, &he_face);
         if let Some(v) = vertex_he.iter().position(|&h| h == NONE) {
             return Err(Error::invalid("edges", format!("removing these edges isolates vertex {v}")));
         }
@@ -949,20 +810,54 @@ impl PolyMesh {
 
     /// Checks every invariant listed in the module docs and reports counts.
     pub fn validate(&self) -> Result<MeshReport> {
-        let fail = |m: String| Err(Error::Internal(format!("invalid mesh: {m}")));
-        let nv = self.positions.len();
-        let nh = self.he_origin.len();
-        let nf = self.face_he.len();
+        self.check_arrays()?;
+        self.check_half_edges()?;
+        let loops = self.check_loops()?;
+        self.check_faces(&loops.per_face)?;
+        let (boundary_edges, boundary_vertices) = self.check_vertices()?;
+        let (nv, ne, nf) = (self.num_vertices(), self.num_edges(), self.num_faces());
+        let components = self.components();
+        let chi = nv as i64 - ne as i64 + nf as i64;
+        if chi != 2 * components as i64 - loops.boundary as i64 || loops.boundary < components {
+            return Err(invalid_mesh(format!(
+                "Euler characteristic {chi} != 2·{components} components − {} boundary loops: not a planar domain",
+                loops.boundary
+            )));
+        }
+        Ok(MeshReport {
+            vertices: nv,
+            edges: ne,
+            faces: nf,
+            half_edges: self.num_half_edges(),
+            boundary_edges,
+            boundary_vertices,
+            boundary_loops: loops.boundary,
+            components,
+            holes: loops.boundary - components,
+            euler_characteristic: chi,
+            face_degree_histogram: loops.face_degree_histogram,
+        })
+    }
+
+    /// Array lengths agree and positions are finite.
+    fn check_arrays(&self) -> Result<()> {
+        let (nv, nh) = (self.positions.len(), self.he_origin.len());
         if nh % 2 != 0 || self.he_next.len() != nh || self.he_prev.len() != nh || self.he_face.len() != nh || self.vertex_he.len() != nv {
-            return fail("array lengths disagree".into());
+            return Err(invalid_mesh("array lengths disagree".into()));
         }
-        for (i, p) in self.positions.iter().enumerate() {
-            if !p.is_finite() {
-                return fail(format!("position {i} is not finite"));
-            }
+        match self.positions.iter().position(|p| !p.is_finite()) {
+            Some(i) => Err(invalid_mesh(format!("position {i} is not finite"))),
+            None => Ok(()),
         }
+    }
+
+    /// Per half-edge: indices in range, next/prev inverse, next starts at the end, no loop edge,
+    /// next in the same face, different faces on the two sides, a face on every even half-edge.
+    fn check_half_edges(&self) -> Result<()> {
+        let (nv, nh, nf) = (self.positions.len(), self.he_origin.len(), self.face_he.len());
         for h in 0..nh {
             let (o, n, p, f) = (self.he_origin[h], self.he_next[h], self.he_prev[h], self.he_face[h]);
+            let fail = |m: String| Err(invalid_mesh(m));
             if o as usize >= nv || n as usize >= nh || p as usize >= nh || (f != NONE && f as usize >= nf) {
                 return fail(format!("half-edge {h} has an index out of range"));
             }
@@ -985,26 +880,28 @@ impl PolyMesh {
                 return fail(format!("half-edge {h} (= 2e) has no face"));
             }
         }
-        // Loops.
+        Ok(())
+    }
+
+    /// Follows every next-loop once: each half-edge lies in exactly one loop; face loops have
+    /// degree ≥ 3 and no repeated vertex. Counts loops per face and boundary loops.
+    fn check_loops(&self) -> Result<Loops> {
+        let nh = self.he_origin.len();
         let mut seen = vec![false; nh];
-        let mut face_loops = vec![0u32; nf];
-        let mut boundary_loops = 0usize;
-        let mut hist = Vec::new();
+        let mut loops = Loops { per_face: vec![0; self.face_he.len()], boundary: 0, face_degree_histogram: Vec::new() };
         let mut vs = Vec::new();
         for h0 in 0..nh {
             if seen[h0] {
                 continue;
             }
             let mut h = h0;
-            let mut d = 0usize;
             vs.clear();
             loop {
                 if seen[h] {
-                    return fail(format!("half-edge {h} is in more than one loop"));
+                    return Err(invalid_mesh(format!("half-edge {h} is in more than one loop")));
                 }
                 seen[h] = true;
                 vs.push(self.he_origin[h]);
-                d += 1;
                 h = self.he_next[h] as usize;
                 if h == h0 {
                     break;
@@ -1012,58 +909,76 @@ impl PolyMesh {
             }
             let f = self.he_face[h0];
             if f == NONE {
-                boundary_loops += 1;
+                loops.boundary += 1;
                 continue;
             }
-            face_loops[f as usize] += 1;
+            loops.per_face[f as usize] += 1;
+            let d = vs.len();
             if d < 3 {
-                return fail(format!("face {f} has degree {d}"));
+                return Err(invalid_mesh(format!("face {f} has degree {d}")));
             }
             if let Some(v) = has_repeat(&mut vs) {
-                return fail(format!("face {f} visits vertex {v} twice"));
+                return Err(invalid_mesh(format!("face {f} visits vertex {v} twice")));
             }
+            let hist = &mut loops.face_degree_histogram;
             if hist.len() <= d {
                 hist.resize(d + 1, 0);
             }
             hist[d] += 1;
         }
-        for f in 0..nf {
-            if face_loops[f] != 1 || self.face_he[f] as usize >= nh || self.he_face[self.face_he[f] as usize] != f as u32 {
-                return fail(format!("face {f} is not exactly one loop through its half-edge"));
+        Ok(loops)
+    }
+
+    /// Each face is one counter-clockwise loop through its half-edge (`loops_per_face` from
+    /// [`PolyMesh::check_loops`]).
+    fn check_faces(&self, loops_per_face: &[u32]) -> Result<()> {
+        let nh = self.he_origin.len();
+        for (f, &loops) in loops_per_face.iter().enumerate() {
+            let h = self.face_he[f] as usize;
+            if loops != 1 || h >= nh || self.he_face[h] != f as u32 {
+                return Err(invalid_mesh(format!("face {f} is not exactly one loop through its half-edge")));
             }
             if !(self.face_orientation(f as u32) > 0.0) {
-                return fail(format!("face {f} is not counter-clockwise"));
+                return Err(invalid_mesh(format!("face {f} is not counter-clockwise")));
             }
         }
-        // Vertices.
-        let mut out_count = vec![0u32; nv];
-        let mut out_boundary = vec![0u32; nv];
-        for h in 0..nh {
-            out_count[self.he_origin[h] as usize] += 1;
-            if self.he_face[h] == NONE {
-                out_boundary[self.he_origin[h] as usize] += 1;
-            }
+        Ok(())
+    }
+
+    /// Each vertex has an outgoing half-edge (the boundary one on the boundary), at most one
+    /// boundary gap and one fan. Returns (boundary half-edges, boundary vertices).
+    fn check_vertices(&self) -> Result<(usize, usize)> {
+        let nh = self.he_origin.len();
+        let out_count = self.outgoing_counts();
+        let mut out_boundary = vec![0u32; self.positions.len()];
+        for h in (0..nh).filter(|&h| self.he_face[h] == NONE) {
+            out_boundary[self.he_origin[h] as usize] += 1;
         }
         let mut boundary_vertices = 0;
-        for v in 0..nv {
+        for (v, (&n, &gaps)) in out_count.iter().zip(&out_boundary).enumerate() {
             let h = self.vertex_he[v];
             if h as usize >= nh || self.he_origin[h as usize] != v as u32 {
-                return fail(format!("vertex {v} has no valid outgoing half-edge (unused vertex?)"));
+                return Err(invalid_mesh(format!("vertex {v} has no valid outgoing half-edge (unused vertex?)")));
             }
-            if out_boundary[v] > 1 {
-                return fail(format!("vertex {v} is non-manifold ({} boundary gaps)", out_boundary[v]));
+            if gaps > 1 {
+                return Err(invalid_mesh(format!("vertex {v} is non-manifold ({gaps} boundary gaps)")));
             }
-            if out_boundary[v] == 1 {
+            if gaps == 1 {
                 boundary_vertices += 1;
                 if self.he_face[h as usize] != NONE {
-                    return fail(format!("vertex {v} is on the boundary but its half-edge is interior"));
+                    return Err(invalid_mesh(format!("vertex {v} is on the boundary but its half-edge is interior")));
                 }
             }
-            if self.rotation_count(v as u32, out_count[v] as usize + 1) != out_count[v] as usize {
-                return fail(format!("vertex {v} is non-manifold (more than one fan)"));
+            if self.rotation_count(v as u32, n as usize + 1) != n as usize {
+                return Err(invalid_mesh(format!("vertex {v} is non-manifold (more than one fan)")));
             }
         }
-        // Components by union-find over edges.
+        Ok((out_boundary.iter().map(|&c| c as usize).sum(), boundary_vertices))
+    }
+
+    /// Connected components (by union-find over the edges).
+    fn components(&self) -> usize {
+        let nv = self.positions.len();
         let mut parent: Vec<u32> = (0..nv as u32).collect();
         fn root(p: &mut [u32], mut x: u32) -> u32 {
             while p[x as usize] != x {
@@ -1072,33 +987,28 @@ impl PolyMesh {
             }
             x
         }
-        for e in 0..nh / 2 {
+        for e in 0..self.he_origin.len() / 2 {
             let (a, b) = (root(&mut parent, self.he_origin[2 * e]), root(&mut parent, self.he_origin[2 * e + 1]));
             if a != b {
                 parent[a as usize] = b;
             }
         }
-        let components = (0..nv as u32).filter(|&v| root(&mut parent, v) == v).count();
-        let chi = nv as i64 - (nh / 2) as i64 + nf as i64;
-        if chi != 2 * components as i64 - boundary_loops as i64 || boundary_loops < components {
-            return fail(format!(
-                "Euler characteristic {chi} != 2·{components} components − {boundary_loops} boundary loops: not a planar domain"
-            ));
-        }
-        Ok(MeshReport {
-            vertices: nv,
-            edges: nh / 2,
-            faces: nf,
-            half_edges: nh,
-            boundary_edges: out_boundary.iter().map(|&c| c as usize).sum(),
-            boundary_vertices,
-            boundary_loops,
-            components,
-            holes: boundary_loops - components,
-            euler_characteristic: chi,
-            face_degree_histogram: hist,
-        })
+        (0..nv as u32).filter(|&v| root(&mut parent, v) == v).count()
     }
+}
+
+/// What [`PolyMesh::check_loops`] counts.
+struct Loops {
+    /// Loops through each face's half-edges (1 in a valid mesh).
+    per_face: Vec<u32>,
+    /// Boundary loops.
+    boundary: usize,
+    /// `[d]` = faces of degree d.
+    face_degree_histogram: Vec<usize>,
+}
+
+fn invalid_mesh(message: String) -> Error {
+    Error::Internal(format!("invalid mesh: {message}"))
 }
 
 /// Iterator over the half-edges of one loop (see [`PolyMesh::loop_from`]).
@@ -1145,22 +1055,227 @@ impl Iterator for OutgoingIter<'_> {
 
 /// Links the boundary half-edges into their loops, given the interior links: half-edges are
 /// paired 2k / 2k + 1, boundary ones have face `NONE` and are the odd ones of their pair, and
-/// `next` / `prev` already hold every interior link. The next boundary half-edge after `h` is
-/// found by rotating around the destination of `h` through the interior faces.
+/// `next` / `prev` already hold every interior link. For callers whose faces form a manifold
+/// (a triangulation's); [`PolyMesh::from_faces`] uses the checked form.
 pub(crate) fn link_boundary_half_edges(face: &[u32], next: &mut [u32], prev: &mut [u32]) {
+    for h in (1..face.len()).step_by(2) {
+        if face[h] == NONE {
+            let e = next_boundary_half_edge(face, prev, h as u32).expect("a manifold triangulation's boundary rotation ends");
+            next[h] = e;
+            prev[e as usize] = h as u32;
+        }
+    }
+}
+
+/// [`link_boundary_half_edges`] for faces that may not form a manifold: fails where two
+/// boundary fans meet at one vertex (`origin` names it in the message).
+fn link_boundary_half_edges_checked(origin: &[u32], face: &[u32], next: &mut [u32], prev: &mut [u32]) -> Result<()> {
     for h in (1..face.len()).step_by(2) {
         if face[h] != NONE {
             continue;
         }
-        let mut e = (h ^ 1) as u32;
-        loop {
-            e = prev[e as usize] ^ 1;
-            if face[e as usize] == NONE {
-                break;
-            }
+        let e =
+            next_boundary_half_edge(face, prev, h as u32).ok_or_else(|| Error::Internal("boundary rotation did not terminate".into()))?;
+        if prev[e as usize] != NONE {
+            return Err(bad(format!("vertex {} is non-manifold (two boundary fans meet there)", origin[e as usize])));
         }
         next[h] = e;
         prev[e as usize] = h as u32;
+    }
+    Ok(())
+}
+
+/// The boundary half-edge that follows boundary half-edge `h`: found by rotating around the
+/// destination of `h` through the interior faces (`twin(prev(·))`). None if the rotation does
+/// not come back to the boundary within #H steps (broken links).
+fn next_boundary_half_edge(face: &[u32], prev: &[u32], h: u32) -> Option<u32> {
+    let mut e = h ^ 1;
+    for _ in 0..=face.len() {
+        e = prev[e as usize] ^ 1;
+        if face[e as usize] == NONE {
+            return Some(e);
+        }
+    }
+    None
+}
+
+/// One outgoing half-edge per vertex (#V), the boundary one for boundary vertices; `NONE` for a
+/// vertex no half-edge leaves.
+fn vertex_half_edges(nv: usize, origin: &[u32], face: &[u32]) -> Vec<u32> {
+    let mut vertex_he = vec![NONE; nv];
+    for (h, &v) in origin.iter().enumerate() {
+        let v = v as usize;
+        if vertex_he[v] == NONE || face[h] == NONE {
+            vertex_he[v] = h as u32;
+        }
+    }
+    vertex_he
+}
+
+/// The corners of a CSR face list (corner `c` = position `c` in `indices`), checked: offsets
+/// start at 0, never decrease and end at `indices.len()`; faces have ≥ 3 vertices, all in
+/// range, none repeated.
+struct Corners<'a> {
+    offsets: &'a [u32],
+    indices: &'a [u32],
+    /// The face of each corner.
+    face: Vec<u32>,
+}
+
+impl<'a> Corners<'a> {
+    fn new(faces: &'a FaceList, nv: usize) -> Result<Corners<'a>> {
+        let FaceList { offsets, indices } = faces;
+        if offsets.first() != Some(&0) || *offsets.last().unwrap() as usize != indices.len() {
+            return Err(bad(format!("offsets must start at 0 and end at {} (indices.len())", indices.len())));
+        }
+        let nc = indices.len();
+        if nv >= NONE as usize || 2 * nc > MAX_HALF_EDGES {
+            return Err(Error::out_of_range("faces", nc as f64, 0.0, (MAX_HALF_EDGES / 2) as f64));
+        }
+        let nf = offsets.len() - 1;
+        let mut face = vec![0u32; nc];
+        let mut scratch = Vec::new();
+        for f in 0..nf {
+            let (s, e) = (offsets[f] as usize, offsets[f + 1] as usize);
+            if e < s {
+                return Err(bad(format!("offsets decrease at face {f}")));
+            }
+            if e > nc {
+                return Err(bad(format!("offset {e} of face {f} is past the end of indices ({nc})")));
+            }
+            if e - s < 3 {
+                return Err(bad(format!("face {f} has {} vertices; at least 3 needed", e - s)));
+            }
+            if let Some(&v) = indices[s..e].iter().find(|&&v| v as usize >= nv) {
+                return Err(bad(format!("face {f} uses vertex {v}, out of range (#V = {nv})")));
+            }
+            scratch.clear();
+            scratch.extend_from_slice(&indices[s..e]);
+            if let Some(v) = has_repeat(&mut scratch) {
+                return Err(bad(format!("face {f} visits vertex {v} more than once")));
+            }
+            face[s..e].fill(f as u32);
+        }
+        Ok(Corners { offsets, indices, face })
+    }
+
+    fn len(&self) -> usize {
+        self.indices.len()
+    }
+
+    fn faces(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// The corner after `c` in its face (cyclically).
+    fn next(&self, c: usize) -> usize {
+        let f = self.face[c] as usize;
+        if c + 1 == self.offsets[f + 1] as usize {
+            self.offsets[f] as usize
+        } else {
+            c + 1
+        }
+    }
+
+    /// The directed edge `(vertex, next vertex)` that corner `c` opens.
+    fn edge(&self, c: usize) -> (u32, u32) {
+        (self.indices[c], self.indices[self.next(c)])
+    }
+
+    /// Numbers the edges in corner order: the corner opening an edge gets its even half-edge,
+    /// the corner of the opposite direction (`opposite(b, a)`, if any) the odd one; odd
+    /// half-edges without a corner are boundary half-edges (face `NONE`). Returns the half-edge
+    /// of each corner, and each half-edge's origin and face.
+    fn half_edges(&self, opposite: impl Fn(u32, u32) -> Option<u32>) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
+        let nc = self.len();
+        let mut corner_he = vec![NONE; nc];
+        let mut he_origin = Vec::with_capacity(2 * nc);
+        let mut he_face = Vec::with_capacity(2 * nc);
+        for c in 0..nc {
+            if corner_he[c] != NONE {
+                continue;
+            }
+            let (a, b) = self.edge(c);
+            let h = he_origin.len() as u32;
+            corner_he[c] = h;
+            he_origin.push(a);
+            he_face.push(self.face[c]);
+            he_origin.push(b);
+            match opposite(b, a) {
+                Some(t) => {
+                    corner_he[t as usize] = h + 1;
+                    he_face.push(self.face[t as usize]);
+                }
+                None => he_face.push(NONE),
+            }
+        }
+        (corner_he, he_origin, he_face)
+    }
+
+    /// `next` and `prev` of the `nh` half-edges for the links inside faces (boundary links are
+    /// left `NONE`).
+    fn face_links(&self, corner_he: &[u32], nh: usize) -> (Vec<u32>, Vec<u32>) {
+        let mut he_next = vec![NONE; nh];
+        let mut he_prev = vec![NONE; nh];
+        for c in 0..self.len() {
+            let (h, n) = (corner_he[c], corner_he[self.next(c)]);
+            he_next[h as usize] = n;
+            he_prev[n as usize] = h;
+        }
+        (he_next, he_prev)
+    }
+}
+
+/// The directed corner edges grouped by origin (CSR) and sorted by destination, so that the
+/// corner of edge `a → b` is found by binary search. Built only if no directed edge repeats (a
+/// duplicate face, inconsistent orientation, or an edge shared by more than two faces).
+struct DirectedEdges {
+    start: Vec<u32>,
+    /// `(destination, corner)` per directed edge.
+    out: Vec<(u32, u32)>,
+}
+
+impl DirectedEdges {
+    fn new(corners: &Corners, nv: usize) -> Result<DirectedEdges> {
+        let mut start = vec![0u32; nv + 1];
+        for &v in corners.indices {
+            start[v as usize + 1] += 1;
+        }
+        for v in 0..nv {
+            start[v + 1] += start[v];
+        }
+        let mut fill = start.clone();
+        let mut out = vec![(0u32, 0u32); corners.len()];
+        for c in 0..corners.len() {
+            let (a, b) = corners.edge(c);
+            out[fill[a as usize] as usize] = (b, c as u32);
+            fill[a as usize] += 1;
+        }
+        let mut directed = DirectedEdges { start, out };
+        for v in 0..nv {
+            let (s, e) = (directed.start[v] as usize, directed.start[v + 1] as usize);
+            let sl = &mut directed.out[s..e];
+            sl.sort_unstable();
+            if let Some(w) = sl.windows(2).find(|w| w[0].0 == w[1].0) {
+                let b = w[0].0;
+                let (f1, f2) = (corners.face[w[0].1 as usize], corners.face[w[1].1 as usize]);
+                let msg = if directed.corner(b, v as u32).is_some() {
+                    format!("edge ({v}, {b}) is shared by more than two faces (faces {f1}, {f2}, ...)")
+                } else {
+                    format!("directed edge {v}->{b} appears in faces {f1} and {f2} (duplicate face or inconsistent orientation)")
+                };
+                return Err(bad(msg));
+            }
+        }
+        Ok(directed)
+    }
+
+    /// The corner opening the directed edge `a → b`, if any (origins up to the one being sorted
+    /// are searchable while [`DirectedEdges::new`] runs; `b`'s list is searched only after it
+    /// is sorted or when it was sorted earlier).
+    fn corner(&self, a: u32, b: u32) -> Option<u32> {
+        let sl = &self.out[self.start[a as usize] as usize..self.start[a as usize + 1] as usize];
+        sl.binary_search_by_key(&b, |x| x.0).ok().map(|i| sl[i].1)
     }
 }
 
